@@ -29,3 +29,7 @@ class SimulationError(ResolverCircuitsError, RuntimeError):
 
 class NgspiceMissingError(SimulationError):
     """ngspice's shared library is not installed or cannot be loaded."""
+
+
+class InputError(ResolverCircuitsError, ValueError):
+    """A value passed to the API has the wrong shape, is not finite, or is out of range."""

@@ -1,0 +1,127 @@
+"""The open-loop chain of eq. (1) from MuJoCo: M(theta) and h(theta, theta') with gravity off.
+
+The manipulator is an MJCF file. Joint vectors here are in the paper's order, one entry per
+row of the structure matrix (e.g. ``("q3", "q2", "q1")`` for tau = (tau_3, tau_2, tau_1)); the
+mapping to MuJoCo's dof order is by joint name and is kept in :class:`Manipulator`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from resolver_circuits.errors import SpecError
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True)
+class Manipulator:
+    """An MJCF manipulator with hinge joints only, viewed in the paper's joint order.
+
+    Attributes:
+        xml: The MJCF text the model was compiled from (kept so variants can be built).
+        joints: Joint names in the paper's order (rows of the structure matrix).
+        dof_index: MuJoCo dof index of each joint in ``joints``.
+        model: The compiled MuJoCo model, gravity forced to zero.
+        scratch: A MuJoCo data buffer used only as scratch space by the functions below.
+    """
+
+    xml: str
+    joints: tuple[str, ...]
+    dof_index: tuple[int, ...]
+    model: mujoco.MjModel = field(repr=False, compare=False)
+    scratch: mujoco.MjData = field(repr=False, compare=False)
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints n."""
+        return len(self.joints)
+
+
+def manipulator_from_xml(xml: str, joints: tuple[str, ...] | None = None) -> Manipulator:
+    """Compile MJCF text into a :class:`Manipulator` (gravity set to zero, as in eq. 1).
+
+    Args:
+        xml: MJCF text. Every joint must be a hinge.
+        joints: Joint names in the paper's order; default: MuJoCo's order reversed, so the
+            base joint q1 comes last as in tau = (tau_n, ..., tau_1).
+
+    Returns:
+        The manipulator.
+
+    Raises:
+        SpecError: The MJCF does not compile, has a non-hinge joint, or a name is unknown.
+    """
+    try:
+        model = mujoco.MjModel.from_xml_string(xml)
+    except ValueError as exc:
+        first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else "unknown error"
+        raise SpecError(f"MJCF does not compile: {first_line}") from exc
+    model.opt.gravity[:] = 0.0
+    names = tuple(mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(model.njnt))
+    for j, name in enumerate(names):
+        if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE:
+            raise SpecError(f"joint {name!r} is not a hinge; the torque model needs hinges only")
+    order = tuple(reversed(names)) if joints is None else tuple(joints)
+    unknown = [name for name in order if name not in names]
+    if unknown or len(set(order)) != len(order) or len(order) != len(names):
+        raise SpecError(
+            f"joints {list(order)} must name each MJCF joint {list(names)} exactly once"
+        )
+    dof_index = tuple(int(model.jnt_dofadr[names.index(name)]) for name in order)
+    return Manipulator(xml, order, dof_index, model, mujoco.MjData(model))
+
+
+def load_manipulator(path: str | Path, joints: tuple[str, ...] | None = None) -> Manipulator:
+    """Load an MJCF file; see :func:`manipulator_from_xml`.
+
+    Raises:
+        SpecError: The file cannot be read or the model is unusable.
+    """
+    try:
+        xml = Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SpecError(f"cannot read MJCF file {str(path)!r}: {exc.strerror}") from exc
+    return manipulator_from_xml(xml, joints)
+
+
+def _set_state(manip: Manipulator, theta: FloatArray, theta_dot: FloatArray) -> None:
+    data = manip.scratch
+    index = list(manip.dof_index)
+    data.qpos[index] = theta
+    data.qvel[index] = theta_dot
+
+
+def dynamics_terms(
+    manip: Manipulator, theta_rad: FloatArray, theta_dot_rad_s: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """M(theta) and h(theta, theta') of eq. (1), in the paper's joint order.
+
+    Args:
+        manip: The manipulator.
+        theta_rad: Joint angles, shape (n,).
+        theta_dot_rad_s: Joint rates, shape (n,).
+
+    Returns:
+        ``(M, h)``: inertia matrix (n, n) in kg*m^2 and Coriolis/centrifugal torques (n,) in
+        N*m (MuJoCo's ``qfrc_bias`` with gravity zero).
+    """
+    model, data = manip.model, manip.scratch
+    _set_state(manip, theta_rad, theta_dot_rad_s)
+    mujoco.mj_fwdPosition(model, data)
+    mujoco.mj_fwdVelocity(model, data)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    index = np.asarray(manip.dof_index)
+    return full[np.ix_(index, index)], np.array(data.qfrc_bias[index])
+
+
+def mass_matrix(manip: Manipulator, theta_rad: FloatArray) -> FloatArray:
+    """M(theta) of eq. (1), (n, n) in kg*m^2, in the paper's joint order."""
+    mass, _ = dynamics_terms(manip, theta_rad, np.zeros(manip.n_joints))
+    return mass

@@ -1,0 +1,103 @@
+"""Digital evaluation of a resolver: the IR compiled to dense rows, evaluated with numpy.
+
+The state holds the torque inputs t (n) and one O+(x_k) per node; O-(x_k) is ``O+(x_k) - x_k``
+(paper, eq. 11), so each node costs one dot product and one ``maximum``. Batches run column-wise
+over (state, samples) arrays; a single sample runs in plain Python (no numpy call overhead).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from resolver_circuits.errors import InputError
+from resolver_circuits.ir import BiasInput, Node, Output, Polarity, Rectified, Term, TorqueInput
+
+SparseRow = tuple[tuple[int, float], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Program:
+    """A resolver as numbers: node rows over the state, an output matrix and the bias column."""
+
+    radii_m: np.ndarray
+    node_rows: tuple[np.ndarray, ...]
+    output_matrix: np.ndarray
+    bias_column: np.ndarray
+    sparse_nodes: tuple[SparseRow, ...]
+    sparse_outputs: tuple[SparseRow, ...]
+
+
+def compile_program(radii_m: Sequence[float], nodes: Sequence[Node], outputs: Sequence[Output]) -> Program:
+    """Lower the IR to dense rows over ``[t_1..t_n, O+(x_0)..O+(x_K-1)]``."""
+    n, size = len(radii_m), len(radii_m) + len(nodes)
+    node_rows: list[np.ndarray] = []
+    for node in nodes:
+        node_rows.append(_dense(node.argument, n, size, node_rows)[: n + node.index])
+    output_matrix = np.array([_dense(o.terms, n, size, node_rows) for o in outputs]).reshape(-1, size)
+    bias = np.array([sum(float(t.coefficient) for t in o.terms if isinstance(t.signal, BiasInput)) for o in outputs])
+    return Program(
+        radii_m=np.asarray(radii_m, dtype=float),
+        node_rows=tuple(node_rows),
+        output_matrix=output_matrix,
+        bias_column=bias,
+        sparse_nodes=tuple(_sparse(r) for r in node_rows),
+        sparse_outputs=tuple(_sparse(r) for r in output_matrix),
+    )
+
+
+def _dense(terms: Sequence[Term], n: int, size: int, node_rows: list[np.ndarray]) -> np.ndarray:
+    row = np.zeros(size)
+    for term in terms:
+        c, signal = float(term.coefficient), term.signal
+        if isinstance(signal, TorqueInput):
+            row[signal.joint] += c
+        elif isinstance(signal, Rectified):
+            row[n + signal.node] += c
+            if signal.polarity is Polarity.MINUS:  # O-(x) = O+(x) - x
+                x_row = node_rows[signal.node]
+                row[: x_row.size] -= c * x_row
+    return row
+
+
+def _sparse(row: np.ndarray) -> SparseRow:
+    return tuple((int(i), float(row[i])) for i in np.flatnonzero(row))
+
+
+def evaluate(program: Program, tau: object, bias: float = 0.0) -> np.ndarray:
+    """Tendon forces for joint torques of shape (n,) or (N, n).
+
+    Raises:
+        InputError: wrong shape, non-finite torques, or a negative bias.
+    """
+    if not isinstance(bias, int | float) or not bias >= 0.0 or bias == float("inf"):
+        raise InputError(f"bias is {bias!r}; expected a finite pretension >= 0 N")
+    n = program.radii_m.size
+    array = np.asarray(tau, dtype=float)
+    if array.ndim == 1 and array.shape[0] == n:
+        return _evaluate_one(program, array, float(bias))
+    if array.ndim != 2 or array.shape[1] != n:
+        raise InputError(f"tau has shape {array.shape}; expected ({n},) or (N, {n}) joint torques in N*m")
+    if not np.all(np.isfinite(array)):
+        raise InputError("tau contains NaN or infinite values; joint torques must be finite")
+    state = np.empty((n + len(program.node_rows), array.shape[0]))
+    np.divide(array.T, program.radii_m[:, None], out=state[:n])
+    for k, row in enumerate(program.node_rows):
+        np.maximum(row @ state[: n + k], 0.0, out=state[n + k])
+    forces = program.output_matrix @ state
+    if bias:
+        forces += program.bias_column[:, None] * bias
+    return forces.T
+
+
+def _evaluate_one(program: Program, tau: np.ndarray, bias: float) -> np.ndarray:
+    state = (tau / program.radii_m).tolist()
+    if not all(abs(x) < float("inf") for x in state):
+        raise InputError("tau contains NaN or infinite values; joint torques must be finite")
+    for row in program.sparse_nodes:
+        x = sum([c * state[i] for i, c in row])
+        state.append(x if x > 0.0 else 0.0)
+    forces = [sum([c * state[i] for i, c in row]) for row in program.sparse_outputs]
+    return np.array(forces) + program.bias_column * bias
