@@ -1,8 +1,9 @@
 """Digital evaluation of a resolver: the IR compiled to dense rows, evaluated with numpy.
 
-The state holds the torque inputs t (n) and one O+(x_k) per node; O-(x_k) is ``O+(x_k) - x_k``
-(paper, eq. 11), so each node costs one dot product and one ``maximum``. Batches run column-wise
-over (state, samples) arrays; a single sample runs in plain Python (no numpy call overhead).
+The state holds the torque inputs t (n), then O+(x_k) and O-(x_k) of every node k; O-(x_k) is
+computed as ``O+(x_k) - x_k`` (paper, eq. 11), which is exactly 0.0 whenever x_k >= 0, so a
+tendon whose rectifiers are all off gets exactly zero tension. Batches run column-wise over
+(state, samples) arrays; a single sample runs in plain Python (no numpy call overhead).
 """
 
 from __future__ import annotations
@@ -31,12 +32,10 @@ class Program:
 
 
 def compile_program(radii_m: Sequence[float], nodes: Sequence[Node], outputs: Sequence[Output]) -> Program:
-    """Lower the IR to dense rows over ``[t_1..t_n, O+(x_0)..O+(x_K-1)]``."""
-    n, size = len(radii_m), len(radii_m) + len(nodes)
-    node_rows: list[np.ndarray] = []
-    for node in nodes:
-        node_rows.append(_dense(node.argument, n, size, node_rows)[: n + node.index])
-    output_matrix = np.array([_dense(o.terms, n, size, node_rows) for o in outputs]).reshape(-1, size)
+    """Lower the IR to dense rows over ``[t_1..t_n, O+(x_0), O-(x_0), ..., O-(x_K-1)]``."""
+    n, size = len(radii_m), len(radii_m) + 2 * len(nodes)
+    node_rows = [_dense(node.argument, n, size)[: n + 2 * node.index] for node in nodes]
+    output_matrix = np.array([_dense(o.terms, n, size) for o in outputs]).reshape(-1, size)
     bias = np.array([sum(float(t.coefficient) for t in o.terms if isinstance(t.signal, BiasInput)) for o in outputs])
     return Program(
         radii_m=np.asarray(radii_m, dtype=float),
@@ -48,17 +47,14 @@ def compile_program(radii_m: Sequence[float], nodes: Sequence[Node], outputs: Se
     )
 
 
-def _dense(terms: Sequence[Term], n: int, size: int, node_rows: list[np.ndarray]) -> np.ndarray:
+def _dense(terms: Sequence[Term], n: int, size: int) -> np.ndarray:
     row = np.zeros(size)
     for term in terms:
         c, signal = float(term.coefficient), term.signal
         if isinstance(signal, TorqueInput):
             row[signal.joint] += c
         elif isinstance(signal, Rectified):
-            row[n + signal.node] += c
-            if signal.polarity is Polarity.MINUS:  # O-(x) = O+(x) - x
-                x_row = node_rows[signal.node]
-                row[: x_row.size] -= c * x_row
+            row[n + 2 * signal.node + (signal.polarity is Polarity.MINUS)] += c
     return row
 
 
@@ -82,10 +78,12 @@ def evaluate(program: Program, tau: object, bias: float = 0.0) -> np.ndarray:
         raise InputError(f"tau has shape {array.shape}; expected ({n},) or (N, {n}) joint torques in N*m")
     if not np.all(np.isfinite(array)):
         raise InputError("tau contains NaN or infinite values; joint torques must be finite")
-    state = np.empty((n + len(program.node_rows), array.shape[0]))
+    state = np.empty((n + 2 * len(program.node_rows), array.shape[0]))
     np.divide(array.T, program.radii_m[:, None], out=state[:n])
     for k, row in enumerate(program.node_rows):
-        np.maximum(row @ state[: n + k], 0.0, out=state[n + k])
+        x = row @ state[: n + 2 * k]
+        plus = np.maximum(x, 0.0, out=state[n + 2 * k])
+        np.subtract(plus, x, out=state[n + 2 * k + 1])
     forces = program.output_matrix @ state
     if bias:
         forces += program.bias_column[:, None] * bias
@@ -98,6 +96,7 @@ def _evaluate_one(program: Program, tau: np.ndarray, bias: float) -> np.ndarray:
         raise InputError("tau contains NaN or infinite values; joint torques must be finite")
     for row in program.sparse_nodes:
         x = sum([c * state[i] for i, c in row])
-        state.append(x if x > 0.0 else 0.0)
+        plus = x if x > 0.0 else 0.0
+        state += (plus, plus - x)
     forces = [sum([c * state[i] for i, c in row]) for row in program.sparse_outputs]
     return np.array(forces) + program.bias_column * bias

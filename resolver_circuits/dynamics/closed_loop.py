@@ -150,7 +150,7 @@ def simulate_closed_loop(
         bias_N: Pretension delta_3 (N) passed to the resolver.
         rate_hz: Control rate.
         t_stop_s: Duration.
-        theta0_rad: Initial joint angles (at rest); default the reference at t = 0.
+        theta0_rad: Initial joint angles (at rest); default ``reference.theta_start_rad``.
         plant: Default :class:`Eq5Plant`.
 
     Returns:
@@ -166,7 +166,7 @@ def simulate_closed_loop(
             f"got {trans.structure.shape}, {rate_hz}, {t_stop_s}"
         )
     model = plant if plant is not None else Eq5Plant(manipulator, trans)
-    theta = reference.evaluate(0.0)[0] if theta0_rad is None else np.asarray(theta0_rad, float)
+    theta = reference.theta_start_rad if theta0_rad is None else theta0_rad
     state: State = (np.array(theta, dtype=float), np.zeros(manipulator.n_joints))
     period_s = 1.0 / rate_hz
     n_samples = round(t_stop_s * rate_hz) + 1

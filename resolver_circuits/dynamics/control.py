@@ -41,7 +41,15 @@ class Gains:
 
 
 class Reference(Protocol):
-    """A desired joint trajectory theta_d(t) in the paper's joint order."""
+    """A desired joint trajectory theta_d(t) in the paper's joint order.
+
+    ``theta_start_rad`` is where the manipulator rests before the motion starts.
+    """
+
+    @property
+    def theta_start_rad(self) -> tuple[float, ...]:
+        """Joint angles at rest before the motion."""
+        ...
 
     def evaluate(self, t_s: float) -> Desired:
         """Return (theta_d, theta_d', theta_d'') at time t_s."""
@@ -172,3 +180,24 @@ def pretension_bias_n(
     ) * (jac @ vel_max_rad_s)
     need_n = extra_nm / rotors.effective_radius_m
     return float(np.max(need_n / null_vector(trans.structure)))
+
+
+def heuristic_pretension_n(
+    trans: Transmission, gains: Gains, reference: Reference, t_s: FloatArray
+) -> tuple[float, FloatArray, FloatArray]:
+    """Section 6's pretension for a reference: bounds from :func:`ideal_motion`, then
+    :func:`pretension_bias_n`.
+
+    Args:
+        trans: The transmission.
+        gains: K_p, K_v (the ideal response of eq. 7 depends on them for step inputs).
+        reference: Desired trajectory, starting at rest at ``reference.theta_start_rad``.
+        t_s: Time grid on which the maxima are taken.
+
+    Returns:
+        ``(bias_n, acc_max_rad_s2, vel_max_rad_s)``.
+    """
+    theta0 = np.asarray(reference.theta_start_rad, dtype=float)
+    vel, acc = ideal_motion(reference, gains, theta0, t_s)
+    acc_max, vel_max = np.max(np.abs(acc), axis=0), np.max(np.abs(vel), axis=0)
+    return pretension_bias_n(trans, acc_max, vel_max), acc_max, vel_max

@@ -1,0 +1,39 @@
+"""resolver-circuits: torque resolvers for tendon-driven manipulators, compiled to circuits.
+
+Lee and Tsai's torque resolver turns n joint torques into n+1 positive tendon forces with a
+cascade of summers and half-wave rectifiers. This package derives the resolver of any
+controllable structure matrix and lowers it to an op-amp circuit.
+"""
+
+from __future__ import annotations
+
+from resolver_circuits.errors import (
+    CircuitError,
+    InputError,
+    NgspiceMissingError,
+    ResolverCircuitsError,
+    SimulationError,
+    SpecError,
+    StructureError,
+)
+from resolver_circuits.resolver import Resolver, derive
+from resolver_circuits.spec import Motors, Spec, builtin, load_spec, resolve_spec
+from resolver_circuits.structure import Structure
+
+__all__ = [
+    "CircuitError",
+    "InputError",
+    "Motors",
+    "NgspiceMissingError",
+    "Resolver",
+    "ResolverCircuitsError",
+    "SimulationError",
+    "Spec",
+    "SpecError",
+    "Structure",
+    "StructureError",
+    "builtin",
+    "derive",
+    "load_spec",
+    "resolve_spec",
+]

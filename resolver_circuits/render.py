@@ -1,0 +1,250 @@
+"""Rendering a resolver the way the paper writes it: text, Markdown, LaTeX and JSON.
+
+Node arguments are shown in canonical form, a linear part in the torque inputs plus weighted
+absolute values of earlier arguments (``O+(x) + O-(x) = |x|``, ``O+(x) - O-(x) = x``), which is
+how the paper states eqs. (15), (19.a), (25) and (33). Tendon forces are sums of O+/O- terms and
+the bias share, as in eqs. (12), (20), (27) and (34).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any
+
+from resolver_circuits.ir import BiasInput, Node, Polarity, Rectified, Term, TorqueInput
+from resolver_circuits.linalg import Scalar
+from resolver_circuits.numbers import format_scalar, to_json_number
+
+if TYPE_CHECKING:
+    from resolver_circuits.resolver import Resolver
+
+# Canonical atoms: ("t", joint) for tau_j/r_j, ("abs", node) for |x_node|.
+Atom = tuple[str, int]
+Canonical = dict[Atom, Scalar]
+
+
+def canonical_arguments(resolver: Resolver) -> list[Canonical]:
+    """Each node argument as ``sum a_j t_j + sum g_k |x_k|`` (unique for a given function)."""
+    forms: list[Canonical] = []
+    for node in resolver.nodes:
+        form: Canonical = {}
+        for term in node.argument:
+            _add_canonical(form, term, forms)
+        forms.append({k: v for k, v in sorted(form.items(), key=_atom_order) if abs(float(v)) > 1e-13})
+    return forms
+
+
+def _atom_order(item: tuple[Atom, Scalar]) -> tuple[int, int]:
+    (kind, index), _ = item
+    return (0 if kind == "t" else 1, index)
+
+
+def _add_canonical(form: Canonical, term: Term, forms: list[Canonical]) -> None:
+    c, signal = term.coefficient, term.signal
+    if isinstance(signal, TorqueInput):
+        form[("t", signal.joint)] = form.get(("t", signal.joint), 0) + c
+        return
+    if not isinstance(signal, Rectified):
+        raise ValueError("the bias never enters a node argument")
+    half = c / 2
+    form[("abs", signal.node)] = form.get(("abs", signal.node), 0) + half
+    linear = half if signal.polarity is Polarity.PLUS else -half
+    for atom, value in forms[signal.node].items():
+        form[atom] = form.get(atom, 0) + linear * value
+
+
+@dataclass(frozen=True, slots=True)
+class Style:
+    """How one output format spells the atoms."""
+
+    torque: Callable[[str], str]
+    node: Callable[[int], str]
+    absolute: Callable[[str], str]
+    group: Callable[[str], str]
+    rect: Callable[[Polarity, str], str]
+    delta: str
+    fraction: Callable[[int, int, str], str]
+    times: str
+
+
+TEXT = Style(
+    torque=lambda j: f"tau_{j}/r_{j}",
+    node=lambda k: f"x{k + 1}",
+    absolute=lambda x: f"|{x}|",
+    group=lambda x: x if x.isidentifier() else f"({x})",
+    rect=lambda p, x: f"O{p.value}({x})",
+    delta="delta",
+    fraction=lambda p, q, atom: (f"{p}*" if p != 1 else "") + atom + (f"/{q}" if q != 1 else ""),
+    times="*",
+)
+LATEX = Style(
+    torque=lambda j: rf"\tau_{{{j}}}/r_{{{j}}}",
+    node=lambda k: f"x_{{{k + 1}}}",
+    absolute=lambda x: rf"\left|{x}\right|",
+    group=lambda x: x if x.startswith("x_{") and x.endswith("}") and " " not in x else rf"\left({x}\right)",
+    rect=lambda p, x: rf"O^{{{p.value}}}\!\left({x}\right)",
+    delta=r"\delta",
+    fraction=lambda p, q, atom: atom if q == 1 and p == 1 else (rf"\tfrac{{{p}}}{{{q}}}\," + atom if q != 1 else f"{p}\\," + atom),
+    times=r"\,",
+)
+
+
+def format_sum(items: Sequence[tuple[Scalar, str]], style: Style) -> str:
+    """``a - b/2 + 3*c/4`` from (coefficient, atom) pairs; ``0`` when empty."""
+    parts: list[str] = []
+    for coefficient, atom in items:
+        negative = coefficient < 0
+        magnitude = -coefficient if negative else coefficient
+        if isinstance(magnitude, Fraction):
+            text = style.fraction(magnitude.numerator, magnitude.denominator, atom)
+        else:
+            text = atom if abs(magnitude - 1.0) < 1e-12 else f"{format_scalar(magnitude)}{style.times}{atom}"
+        sign = "-" if negative else "+"
+        parts.append(f"{sign} {text}" if parts else ("-" + text if negative else text))
+    return " ".join(parts) if parts else "0"
+
+
+def _argument_items(node: Node, resolver: Resolver, style: Style, names: list[str]) -> list[tuple[Scalar, str]]:
+    """The node's argument as the circuit computes it, with O+/O- pairs folded into |x| or x."""
+    joints = resolver.structure.joints
+    torques: list[tuple[Scalar, str]] = []
+    items: list[tuple[Scalar, str]] = []
+    pairs: dict[int, dict[Polarity, Scalar]] = {}
+    for term in node.argument:
+        if isinstance(term.signal, TorqueInput):
+            torques.append((term.coefficient, style.torque(joints[term.signal.joint])))
+        elif isinstance(term.signal, Rectified):
+            pairs.setdefault(term.signal.node, {})[term.signal.polarity] = term.coefficient
+    for k, pair in sorted(pairs.items()):
+        plus, minus = pair.get(Polarity.PLUS, 0), pair.get(Polarity.MINUS, 0)
+        if plus == minus:
+            items.append((plus, style.absolute(names[k])))
+        elif plus == -minus:
+            items.append((plus, style.group(names[k])))
+        else:
+            items += [(c, style.rect(p, names[k])) for p, c in ((Polarity.PLUS, plus), (Polarity.MINUS, minus)) if c]
+    # Positive terms first within each group, as the paper writes tau2/r2 - tau3/r3.
+    return sorted(torques, key=lambda i: i[0] < 0) + sorted(items, key=lambda i: i[0] < 0)
+
+
+def _node_names(resolver: Resolver, style: Style, inline: bool) -> list[str]:
+    """Each node's argument as it appears inside O+/O-/|.|: a name, or the expression itself."""
+    names: list[str] = []
+    for node in resolver.nodes:
+        expression = format_sum(_argument_items(node, resolver, style, names), style)
+        names.append(expression if inline else style.node(node.index))
+    return names
+
+
+def _output_items(resolver: Resolver, terms: tuple[Term, ...], style: Style, names: list[str]) -> list[tuple[Scalar, str]]:
+    items = []
+    for term in terms:
+        if isinstance(term.signal, Rectified):
+            items.append((term.coefficient, style.rect(term.signal.polarity, names[term.signal.node])))
+        elif isinstance(term.signal, BiasInput):
+            items.append((term.coefficient, style.delta))
+    return items
+
+
+def equation_lines(resolver: Resolver, style: Style, inline: bool) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    """(name, expression) pairs for node arguments (empty when inline) and tendon forces."""
+    names = _node_names(resolver, style, inline)
+    nodes = [] if inline else [
+        (names[n.index], format_sum(_argument_items(n, resolver, style, names), style)) for n in resolver.nodes
+    ]
+    tendons = resolver.structure.tendons
+    outputs = [(tendons[o.tendon], format_sum(_output_items(resolver, o.terms, style, names), style)) for o in resolver.outputs]
+    return nodes, outputs
+
+
+def render(resolver: Resolver, fmt: str, inline: bool = False) -> str:
+    """Render in ``text``, ``markdown``, ``latex`` or ``json``."""
+    renderers: dict[str, Callable[[Resolver, bool], str]] = {
+        "text": _text, "markdown": _markdown, "latex": _latex, "json": lambda r, _: to_json(r),
+    }
+    if fmt not in renderers:
+        raise ValueError(f"format {fmt!r} is unknown; use one of {', '.join(renderers)}")
+    return renderers[fmt](resolver, inline)
+
+
+def _header(resolver: Resolver) -> str:
+    s = resolver.structure
+    joints = "joint" if s.n_joints == 1 else "joints"
+    return f"{s.name}: {s.n_joints} {joints}, {s.n_tendons} tendons, tree {resolver.tree_text}"
+
+
+def _text(resolver: Resolver, inline: bool) -> str:
+    nodes, outputs = equation_lines(resolver, TEXT, inline)
+    lines = [_header(resolver)]
+    lines += [f"  {name} = {expr}" for name, expr in nodes]
+    lines += [f"  {name} = {expr}" for name, expr in outputs]
+    return "\n".join(lines) + "\n"
+
+
+def _markdown(resolver: Resolver, inline: bool) -> str:
+    nodes, outputs = equation_lines(resolver, LATEX, inline)
+    s, c = resolver.structure, resolver.cost
+    lines = [f"### {s.name}", "", f"Tree `{resolver.tree_text}`; pretension direction h = "
+             f"[{', '.join(format_scalar(x) for x in s.h)}].", ""]
+    lines += [f"- ${name} = {expr}$" for name, expr in nodes]
+    lines += [f"- $f_{{{name}}} = {expr}$" for name, expr in outputs]
+    lines += ["", f"Cost: {c.torque_terms} torque terms, depth {c.depth}, {c.resistors} weighted terms, "
+              f"gain spread {format_scalar(c.gain_spread)}."]
+    return "\n".join(lines) + "\n"
+
+
+def _latex(resolver: Resolver, inline: bool) -> str:
+    nodes, outputs = equation_lines(resolver, LATEX, inline)
+    rows = [f"{name} &= {expr}" for name, expr in nodes]
+    rows += [f"f_{{{name}}} &= {expr}" for name, expr in outputs]
+    return "\\begin{align}\n" + " \\\\\n".join(rows) + "\n\\end{align}\n"
+
+
+def _term_json(term: Term, resolver: Resolver) -> dict[str, Any]:
+    signal = term.signal
+    if isinstance(signal, TorqueInput):
+        source: dict[str, Any] = {"torque": resolver.structure.joints[signal.joint]}
+    elif isinstance(signal, Rectified):
+        source = {"rectifier": signal.polarity.value, "node": signal.node + 1}
+    else:
+        source = {"bias": "delta"}
+    return {"coefficient": to_json_number(term.coefficient), **source}
+
+
+def to_json(resolver: Resolver) -> str:
+    """The tree, node equations and outputs as deterministic JSON."""
+    s = resolver.structure
+    nodes = []
+    expressions = equation_lines(resolver, TEXT, False)[0]
+    for node in resolver.nodes:
+        nodes.append({
+            "node": node.index + 1,
+            "low": [s.tendons[j] for j in node.low],
+            "high": [s.tendons[j] for j in node.high],
+            "equation": {
+                "weights": {s.tendons[j]: to_json_number(w) for j, w in enumerate(node.weights) if w != 0},
+                "rows": {s.joints[i]: to_json_number(c) for i, c in enumerate(node.rows) if c != 0},
+            },
+            "gain": to_json_number(node.gain),
+            "argument": [_term_json(t, resolver) for t in node.argument],
+            "expression": expressions[node.index][1],
+        })
+    document = {
+        "name": s.name,
+        "joints": list(s.joints),
+        "tendons": list(s.tendons),
+        "h": [to_json_number(x) for x in s.h],
+        "tree": resolver.tree_text,
+        "cost": {
+            "torque_terms": resolver.cost.torque_terms,
+            "depth": resolver.cost.depth,
+            "resistors": resolver.cost.resistors,
+            "gain_spread": float(f"{resolver.cost.gain_spread:.12g}"),
+        },
+        "nodes": nodes,
+        "outputs": {s.tendons[o.tendon]: [_term_json(t, resolver) for t in o.terms] for o in resolver.outputs},
+    }
+    return json.dumps(document, indent=2) + "\n"

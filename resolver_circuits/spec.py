@@ -1,0 +1,149 @@
+"""Spec files (TOML, DESIGN.md section 4) and the paper's structures as named built-ins.
+
+Every malformed value raises ``SpecError`` with one line naming the field and the fix.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from resolver_circuits.errors import SpecError
+from resolver_circuits.structure import Structure
+
+REQUIRED = ("name", "structure", "radii", "max_torque")
+OPTIONAL = ("joints", "tendons", "motors", "circuit")
+MOTOR_KEYS = ("spool_radius_m", "gear_ratio", "rotor_inertia_kg_m2", "viscous_friction_nm_s_per_rad")
+BUILTINS = ("one-dof", "pseudo-triangular", "stanford-jpl", "fully-coupled")
+
+
+@dataclass(frozen=True, slots=True)
+class Motors:
+    """Per-tendon motor and spool (paper eq. 2.a): xi = j_m theta_m'' + c_m theta_m' + (r_m/n) f."""
+
+    spool_radius_m: tuple[float, ...]
+    gear_ratio: tuple[float, ...]
+    rotor_inertia_kg_m2: tuple[float, ...]
+    viscous_friction_nm_s_per_rad: tuple[float, ...]
+
+    def torque_per_newton_m(self) -> tuple[float, ...]:
+        """r_m / n per tendon: motor torque (N*m) per newton of tendon force (R_m's diagonal)."""
+        return tuple(r / n for r, n in zip(self.spool_radius_m, self.gear_ratio, strict=True))
+
+
+@dataclass(frozen=True, slots=True)
+class Spec:
+    """A loaded spec: the structure, the torque box that sets the circuit scaling, options."""
+
+    structure: Structure
+    max_torque_nm: tuple[float, ...]
+    motors: Motors | None = None
+    circuit: Mapping[str, Any] = field(default_factory=dict)
+    source: str = ""
+
+    @property
+    def name(self) -> str:
+        return self.structure.name
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Load and validate a spec file.
+
+    Raises:
+        SpecError: unreadable file, invalid TOML, unknown or missing keys, bad values.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise SpecError(f"cannot read spec {path}: {error.strerror}") from None
+    return parse_spec(text, str(path))
+
+
+def resolve_spec(name_or_path: str) -> Spec:
+    """A spec file path, or the name of a built-in (``fully-coupled``, ...)."""
+    if Path(name_or_path).is_file():
+        return load_spec(name_or_path)
+    if name_or_path in BUILTINS:
+        return builtin(name_or_path)
+    raise SpecError(
+        f"{name_or_path!r} is neither a spec file nor a built-in; built-ins: {', '.join(BUILTINS)}"
+    )
+
+
+def builtin(name: str) -> Spec:
+    """One of the paper's structures, shipped as a spec file inside the package."""
+    if name not in BUILTINS:
+        raise SpecError(f"no built-in {name!r}; choose one of {', '.join(BUILTINS)}")
+    text = (resources.files("resolver_circuits") / "specs" / f"{name}.toml").read_text("utf-8")
+    return parse_spec(text, f"built-in {name}")
+
+
+def builtin_path(name: str) -> Path:
+    """Where a built-in spec file lies, for users who want to copy it."""
+    return Path(str(resources.files("resolver_circuits") / "specs" / f"{name}.toml"))
+
+
+def parse_spec(text: str, source: str = "spec") -> Spec:
+    """Parse spec TOML text (see ``load_spec``)."""
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError(f"{source}: invalid TOML: {error}") from None
+    _check_keys(table, REQUIRED, OPTIONAL, source)
+    name = table["name"]
+    if not isinstance(name, str):
+        raise SpecError(f"{source}: name must be a string like \"fully-coupled\"")
+    try:
+        structure = Structure(
+            table["structure"], table["radii"], table.get("joints"), table.get("tendons"), name
+        )
+    except SpecError as error:
+        raise SpecError(f"{source}: {error}") from None
+    max_torque = _positive_list(table["max_torque"], structure.n_joints, "max_torque", "N*m per joint row", source)
+    motors = _motors(table.get("motors"), structure.n_tendons, source)
+    circuit = table.get("circuit", {})
+    if not isinstance(circuit, dict):
+        raise SpecError(f"{source}: [circuit] must be a table")
+    return Spec(structure, max_torque, motors, circuit, source)
+
+
+def _check_keys(table: Mapping[str, Any], required: Sequence[str], optional: Sequence[str], where: str) -> None:
+    known = (*required, *optional)
+    for key in table:
+        if key not in known:
+            close = difflib.get_close_matches(key, known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else f"; known keys: {', '.join(known)}"
+            raise SpecError(f"{where}: unknown key {key!r}{hint}")
+    for key in required:
+        if key not in table:
+            raise SpecError(f"{where}: missing key {key!r}")
+
+
+def _positive_list(value: Any, count: int, field_name: str, unit: str, where: str) -> tuple[float, ...]:
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        value = [value] * count
+    if not isinstance(value, list) or len(value) != count:
+        raise SpecError(f"{where}: {field_name} must be a list of {count} values ({unit}) or one value for all")
+    out = []
+    for i, x in enumerate(value):
+        if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x) or x <= 0:
+            raise SpecError(f"{where}: {field_name}[{i}] is {x!r}; expected a positive finite number ({unit})")
+        out.append(float(x))
+    return tuple(out)
+
+
+def _motors(table: Any, count: int, where: str) -> Motors | None:
+    if table is None:
+        return None
+    if not isinstance(table, dict):
+        raise SpecError(f"{where}: [motors] must be a table with keys {', '.join(MOTOR_KEYS)}")
+    _check_keys(table, MOTOR_KEYS, (), f"{where} [motors]")
+    values = {key: _positive_list(table[key], count, f"motors.{key}", "per tendon", where) for key in MOTOR_KEYS}
+    return Motors(**values)

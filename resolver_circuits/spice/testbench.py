@@ -1,0 +1,200 @@
+"""Testbenches around a subcircuit that honours the netlist contract (DESIGN.md section 4).
+
+Pure functions: they read the interface description, check every name that reaches the
+netlist, and return ngspice text. Top-level nets are the pin names prefixed with ``n_`` so
+that they never clash with the testbench's own nets (``idx``).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from resolver_circuits.errors import CircuitError
+
+__all__ = [
+    "Interface",
+    "ac_sources",
+    "dc_index_sources",
+    "filesource_lines",
+    "filesource_text",
+    "node",
+    "testbench",
+]
+
+FloatArray = npt.NDArray[np.float64]
+_PIN = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+_FORBIDDEN = re.compile(r"^\s*\.(control|endc|end\b|shell|exec)", re.IGNORECASE)
+_SAFE_PATH = re.compile(r"[A-Za-z0-9_./+-]+")
+
+
+def node(pin: str) -> str:
+    """Top-level net name of a pin."""
+    return f"n_{pin.lower()}"
+
+
+@dataclass(frozen=True, slots=True)
+class Interface:
+    """The parts of ``interface.json`` a testbench needs, checked.
+
+    Attributes:
+        subckt: subcircuit name.
+        pins: pin order of the ``.subckt`` line.
+        inputs: pins driven by the testbench (voltage sources to ground).
+        outputs: pins whose voltages are read back.
+        supplies: (pin, volts) pairs, e.g. (("vcc", 15.0), ("vee", -15.0)).
+    """
+
+    subckt: str
+    pins: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    supplies: tuple[tuple[str, float], ...]
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Interface:
+        """Check and convert an interface dict shaped like ``interface.json``.
+
+        Raises:
+            CircuitError: a key is missing, a name is not ``[A-Za-z][A-Za-z0-9_]*``, or the
+                pins are not exactly the inputs, outputs and supplies.
+        """
+        try:
+            subckt = str(data["subckt"])
+            pins = tuple(str(p) for p in data["pins"])
+            inputs = tuple(str(p) for p in data["inputs"])
+            outputs = tuple(str(p) for p in data["outputs"])
+            supplies = tuple((str(p), float(v)) for p, v in dict(data["supplies"]).items())
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CircuitError(
+                f"interface is missing or has a malformed key ({exc}); expected 'subckt', "
+                "'pins', 'inputs', 'outputs' and 'supplies' as in interface.json"
+            ) from exc
+        for name in (subckt, *pins):
+            if not _PIN.fullmatch(name):
+                raise CircuitError(f"name {name!r} in the interface must match [A-Za-z][A-Za-z0-9_]*")
+        declared = [*inputs, *outputs, *(p for p, _ in supplies)]
+        if sorted(p.lower() for p in declared) != sorted(p.lower() for p in pins):
+            raise CircuitError(
+                f"interface pins {list(pins)} must be exactly its inputs, outputs and supplies "
+                f"{declared}, each once"
+            )
+        if any(not math.isfinite(v) for _, v in supplies):
+            raise CircuitError(f"supply voltages must be finite, got {dict(supplies)}")
+        return cls(subckt, pins, inputs, outputs, supplies)
+
+
+def _body(netlist: str) -> list[str]:
+    """The netlist's cards, without its title line and its ``.end``."""
+    lines = netlist.replace("\r\n", "\n").split("\n")
+    while lines and not lines[0].strip():
+        lines.pop(0)
+    if lines and not lines[0].lstrip().startswith("."):
+        lines[0] = "* " + lines[0]  # ngspice reads the first line of a file as its title
+    body = []
+    for line in lines:
+        if re.match(r"^\s*\.end\s*$", line, re.IGNORECASE):
+            break
+        if _FORBIDDEN.match(line):
+            raise CircuitError(
+                f"netlist line {line.strip()!r} is not allowed in a subcircuit file; remove "
+                "control blocks and shell commands"
+            )
+        body.append(line)
+    return body
+
+
+def testbench(
+    netlist: str, interface: Interface, sources: Sequence[str], options: str = ""
+) -> str:
+    """Assemble a complete netlist: the subcircuit file, supplies, sources and one instance.
+
+    Args:
+        netlist: text that defines ``.subckt <interface.subckt> <pins...>`` (and its models).
+        interface: the checked interface.
+        sources: lines that drive the input nets (see ``dc_index_sources`` and friends).
+        options: an optional ``.options`` line.
+
+    Returns:
+        Netlist text ending with ``.end``.
+
+    Raises:
+        CircuitError: the netlist holds a control block or does not define the subcircuit.
+    """
+    body = _body(netlist)
+    pattern = re.compile(rf"^\s*\.subckt\s+{re.escape(interface.subckt)}\s", re.IGNORECASE)
+    if not any(pattern.match(line + " ") for line in body):
+        raise CircuitError(
+            f"netlist does not define '.subckt {interface.subckt}' named in the interface"
+        )
+    lines = ["* resolver-circuits testbench", *body]
+    lines += [f"v_sup_{pin.lower()} {node(pin)} 0 dc {volts!r}" for pin, volts in interface.supplies]
+    lines += list(sources)
+    lines.append(f"x_dut {' '.join(node(p) for p in interface.pins)} {interface.subckt}")
+    if options:
+        lines.append(options)
+    lines.append(".end")
+    return "\n".join(lines) + "\n"
+
+
+def _number(value: float) -> str:
+    return repr(float(value))
+
+
+def dc_index_sources(inputs: Mapping[str, FloatArray]) -> list[str]:
+    """Drive each input by a ``pwl()`` table of the index net ``idx``, swept 0..N-1 by ``.dc``.
+
+    Each value is held flat over ``k +- 0.25`` so the round-off of the sweep variable cannot
+    mix neighbouring points: the applied voltage is exactly the requested one.
+
+    Args:
+        inputs: pin -> values, all of shape (N,).
+
+    Returns:
+        The index source line and one B-source line per input.
+    """
+    lines = ["v_idx idx 0 dc 0"]
+    for pin, values in inputs.items():
+        pairs = ",".join(
+            f"{k - 0.25:g},{_number(v)},{k + 0.25:g},{_number(v)}" for k, v in enumerate(values)
+        )
+        lines.append(f"b_in_{pin.lower()} {node(pin)} 0 v=pwl(v(idx),{pairs})")
+    return lines
+
+
+def ac_sources(levels_v: Mapping[str, float], ac_pin: str) -> list[str]:
+    """DC sources at an operating point, with a unit AC excitation on ``ac_pin`` only."""
+    return [
+        f"v_in_{pin.lower()} {node(pin)} 0 dc {_number(v)} ac {1 if pin == ac_pin else 0}"
+        for pin, v in levels_v.items()
+    ]
+
+
+def filesource_lines(pins: Sequence[str], path: str) -> list[str]:
+    """One XSPICE ``filesource`` driving every input net from the text file at ``path``.
+
+    Raises:
+        CircuitError: the path holds characters that cannot be quoted safely.
+    """
+    if not _SAFE_PATH.fullmatch(path):
+        raise CircuitError(f"input file path {path!r} must match [A-Za-z0-9_./+-]+")
+    ports = " ".join(f"{node(p)} 0" for p in pins)
+    zeros = " ".join("0" for _ in pins)
+    ones = " ".join("1" for _ in pins)
+    return [
+        f"a_in %vd([{ports}]) m_in",
+        f'.model m_in filesource(file="{path}" amploffset=[{zeros}] amplscale=[{ones}]'
+        " timeoffset=0 timescale=1 timerelative=false amplstep=false)",
+    ]
+
+
+def filesource_text(time_s: FloatArray, columns: Sequence[FloatArray]) -> str:
+    """The ``filesource`` data file: one line per time, then one column per input."""
+    rows = np.column_stack([time_s, *columns])
+    return "".join(" ".join(_number(v) for v in row) + "\n" for row in rows)
