@@ -184,5 +184,5 @@ def simulate_closed_loop(
         if k + 1 < n_samples:
             state = model.advance(state, xi, period_s)
     columns = [np.array(column) for column in zip(*rows, strict=True)]
-    t_s = np.arange(n_samples) * period_s
+    t_s = np.arange(n_samples, dtype=np.float64) * period_s
     return Trajectory(manipulator.joints, float(bias_N), t_s, *columns)

@@ -138,7 +138,9 @@ def ideal_motion(
 
     y0 = np.concatenate([np.asarray(theta0_rad, dtype=float), np.zeros(n)])
     max_step = float(np.min(np.diff(t_s))) if len(t_s) > 1 else np.inf
-    sol = solve_ivp(rhs, (t_s[0], t_s[-1]), y0, t_eval=t_s, rtol=1e-8, atol=1e-10, max_step=max_step)
+    sol = solve_ivp(
+        rhs, (t_s[0], t_s[-1]), y0, t_eval=t_s, rtol=1e-8, atol=1e-10, max_step=max_step
+    )
     states = sol.y.T
     acc = np.array([rhs(t, y)[n:] for t, y in zip(t_s, states, strict=True)])
     return states[:, n:], acc

@@ -87,7 +87,7 @@ def run_experiment(
                 bias,
                 scenario.rate_hz,
                 scenario.t_stop_s,
-            plant=plant,
+                plant=plant,
             )
         )
     return Experiment(scenario.name, bias_n, acc_max, vel_max, runs[0], runs[1])

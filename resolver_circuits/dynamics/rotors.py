@@ -56,7 +56,12 @@ class Rotors:
 
     @classmethod
     def identical(
-        cls, n_tendons: int, spool_radius_m: float, gear_ratio: float, inertia: float, friction: float
+        cls,
+        n_tendons: int,
+        spool_radius_m: float,
+        gear_ratio: float,
+        inertia: float,
+        friction: float,
     ) -> Rotors:
         """The same motor on every tendon (inertia in kg*m^2, friction in N*m*s/rad)."""
         return cls(
@@ -74,7 +79,9 @@ class Rotors:
     @property
     def effective_radius_m(self) -> FloatArray:
         """Diagonal of R_m: r_m / n per tendon (m)."""
-        return np.asarray(self.spool_radius_m, dtype=float) / np.asarray(self.gear_ratio)
+        return np.asarray(
+            np.asarray(self.spool_radius_m, dtype=np.float64) / np.asarray(self.gear_ratio)
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -156,7 +163,11 @@ def actual_tensions(
 
 
 def plant_acceleration(
-    mass: FloatArray, bias: FloatArray, trans: Transmission, xi_nm: FloatArray, theta_dot: FloatArray
+    mass: FloatArray,
+    bias: FloatArray,
+    trans: Transmission,
+    xi_nm: FloatArray,
+    theta_dot: FloatArray,
 ) -> FloatArray:
     """Solve eq. (5) for theta'': (M + M~) theta'' + C~ theta' + h = R^T B^T R_m^-1 xi.
 

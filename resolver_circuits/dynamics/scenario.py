@@ -59,7 +59,9 @@ class Scenario:
 
 def _numbers(value: Any, key: str, length: int | None = None) -> tuple[float, ...]:
     items = value if isinstance(value, list) else None
-    if items is None or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in items):
+    if items is None or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in items
+    ):
         raise SpecError(f"{key} must be a list of numbers, got {value!r}")
     if length is not None and len(items) != length:
         raise SpecError(f"{key} needs {length} numbers (one per joint/tendon), got {len(items)}")
