@@ -37,6 +37,8 @@ class Gains:
     @classmethod
     def critically_damped(cls, kp_per_s2: tuple[float, ...]) -> Gains:
         """K_v = 2 sqrt(K_p): each joint's error has a double pole at -sqrt(k_p)."""
+        if not all(k > 0 for k in kp_per_s2):
+            raise SpecError(f"gains must be > 0, got kp {tuple(kp_per_s2)}")
         return cls(tuple(kp_per_s2), tuple(2.0 * math.sqrt(k) for k in kp_per_s2))
 
 
