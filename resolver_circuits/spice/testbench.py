@@ -78,7 +78,9 @@ class Interface:
             ) from exc
         for name in (subckt, *pins):
             if not _PIN.fullmatch(name):
-                raise CircuitError(f"name {name!r} in the interface must match [A-Za-z][A-Za-z0-9_]*")
+                raise CircuitError(
+                    f"name {name!r} in the interface must match [A-Za-z][A-Za-z0-9_]*"
+                )
         declared = [*inputs, *outputs, *(p for p, _ in supplies)]
         if sorted(p.lower() for p in declared) != sorted(p.lower() for p in pins):
             raise CircuitError(
@@ -110,9 +112,7 @@ def _body(netlist: str) -> list[str]:
     return body
 
 
-def testbench(
-    netlist: str, interface: Interface, sources: Sequence[str], options: str = ""
-) -> str:
+def testbench(netlist: str, interface: Interface, sources: Sequence[str], options: str = "") -> str:
     """Assemble a complete netlist: the subcircuit file, supplies, sources and one instance.
 
     Args:
@@ -134,7 +134,9 @@ def testbench(
             f"netlist does not define '.subckt {interface.subckt}' named in the interface"
         )
     lines = ["* resolver-circuits testbench", *body]
-    lines += [f"v_sup_{pin.lower()} {node(pin)} 0 dc {volts!r}" for pin, volts in interface.supplies]
+    lines += [
+        f"v_sup_{pin.lower()} {node(pin)} 0 dc {volts!r}" for pin, volts in interface.supplies
+    ]
     lines += list(sources)
     lines.append(f"x_dut {' '.join(node(p) for p in interface.pins)} {interface.subckt}")
     if options:
