@@ -116,23 +116,24 @@ def _solve_dc(
     out = np.full((n, len(iface.outputs)), np.nan)
     segments = [(a, min(a + chunk, n)) for a in range(0, n, chunk)]
     failures: list[str] = []
-    limit = max(10, n // 100)
+    limit, stops = max(10, n // 100), 0
     while segments:
         results = session.run([_dc_job(netlist, iface, values[a:b]) for a, b in segments])
         retry: list[tuple[int, int]] = []
         for (a, b), result in zip(segments, results, strict=True):
             rows = _rows(result, iface, values[a:b])
-            out[a : a + len(rows)] = rows
-            failures += [f"point {a + k}: {_GARBAGE}" for k in np.flatnonzero(np.isnan(rows[:, 0]))]
             stop = a + len(rows)
-            if stop < b and b - a > 1:  # the sweep stopped: retry that point alone, go on
-                retry += [(stop, stop + 1)] + ([(stop + 1, b)] if stop + 1 < b else [])
+            out[a:stop] = rows
+            failures += [_GARBAGE] * int(np.isnan(rows).any(axis=1).sum())
+            if stop < b and b - a > 1:  # the sweep stopped early: that point alone, then the rest
+                retry += [(stop, stop + 1), (stop + 1, b)] if stop + 1 < b else [(stop, b)]
+                stops += 1
             elif stop < b:
-                failures.append(f"point {a}: {result.failure or 'no solution returned'}")
-        if len(failures) + len(retry) > limit + len(segments):
+                failures.append(result.failure or "ngspice returned no solution")
+        if len(failures) > limit or stops > limit:
             raise SimulationError(
-                f"ngspice did not converge at more than {limit} of {n} operating points; "
-                f"first failure: {failures[0] if failures else 'in a .dc sweep'}"
+                f"ngspice did not converge at more than {limit} of {n} operating points "
+                f"(first failure: {failures[0] if failures else 'a .dc sweep stopped'})"
             )
         segments = retry
     return out, failures
@@ -182,7 +183,7 @@ def operating_points(
         first = {p: float(values[failed[0], j]) for j, p in enumerate(iface.inputs)}
         raise SimulationError(
             f"ngspice did not converge at {len(failed)} of {len(out)} operating points "
-            f"(first: index {failed[0]}, inputs {first}: {failures[0]})"
+            f"(first: index {failed[0]}, inputs {first}: {failures[0] if failures else '?'})"
         )
     return {pin: out[:, j].copy() for j, pin in enumerate(iface.outputs)}
 
