@@ -15,11 +15,15 @@ from fractions import Fraction
 from itertools import combinations
 from math import comb, gcd, lcm
 
-from resolver_circuits.linalg import Scalar, Vector, dot, is_zero, null_space, solve
+import numpy as np
+
+from resolver_circuits.linalg import Matrix, Scalar, Vector, dot, is_zero, null_space, solve
 from resolver_circuits.structure import Block, Structure
 
 #: Row subsets examined per split before falling back to the two-tendon weight.
-SUBSET_BUDGET = 600
+SUBSET_BUDGET = 250
+#: Equations kept per split (the sparsest; the reducer picks the one with fewest terms).
+MAX_CANDIDATES = 8
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,69 +35,105 @@ class Equation:
     used_rows: tuple[int, ...]
 
 
-def candidates(structure: Structure, block: Block, group: frozenset[int], other: frozenset[int]) -> list[Equation]:
-    """The sparsest equations (fewest structure rows) that resolve the split ``group | other``.
+class EquationFinder:
+    """Finds node equations for the splits of one block (precomputes what all splits share)."""
 
-    Returns:
-        Every equation with the minimal number of rows found, each oriented; never empty.
-    """
-    tendons = group | other
-    outside = [j for j in block.tendons if j not in tendons]
-    found: list[Equation] = []
-    budget = SUBSET_BUDGET
-    for size in range(1, len(block.joints) + 1):
-        budget -= comb(len(block.joints), size)
-        if budget < 0:
-            break
-        for subset in combinations(block.joints, size):
-            equation = _from_rows(structure, subset, outside)
-            if equation is not None and _splits(structure, equation, group):
-                found.append(equation)
-        if found:
-            return found
-    return list(_two_tendon_equations(structure, block, group, other))
+    def __init__(self, structure: Structure, block: Block) -> None:
+        self.structure = structure
+        self.block = block
+        self.zero: Scalar = Fraction(0) if structure.exact else 0.0
+        self._array = structure.as_array()
+        self._inverse = _transposed_pseudo_inverse(structure, block)
 
+    def candidates(self, group: frozenset[int], other: frozenset[int]) -> list[Equation]:
+        """The sparsest equations (fewest structure rows) that resolve ``group | other``; never empty."""
+        outside = [j for j in self.block.tendons if j not in group | other]
+        found: list[Equation] = []
+        budget = SUBSET_BUDGET
+        for size in range(1, len(self.block.joints) + 1):
+            budget -= comb(len(self.block.joints), size)
+            if budget < 0:
+                break
+            for subset in combinations(self.block.joints, size):
+                equation = self._from_rows(subset, outside)
+                if equation is not None and self._splits(equation, group):
+                    found.append(equation)
+            if found:
+                return found[:MAX_CANDIDATES]
+        return list(self._two_tendon_equations(group, other))[:MAX_CANDIDATES]
 
-def _from_rows(structure: Structure, subset: tuple[int, ...], outside: list[int]) -> Equation | None:
-    """The combination of exactly these rows that vanishes on ``outside``, if it is unique."""
-    if outside:
-        constraints = tuple(tuple(structure.matrix[i][j] for i in subset) for j in outside)
+    def _from_rows(self, subset: tuple[int, ...], outside: list[int]) -> Equation | None:
+        """The combination of exactly these rows that vanishes on ``outside``, if it is unique."""
+        if not outside:
+            return self.orient(self._unit_rows(subset)) if len(subset) == 1 else None
+        block = self._array[np.ix_(subset, outside)]
+        if np.linalg.matrix_rank(block) != len(subset) - 1:  # float pre-check, exact below
+            return None
+        constraints: Matrix = tuple(
+            tuple(self.structure.matrix[i][j] for i in subset) for j in outside
+        )
         basis = null_space(constraints)
         if len(basis) != 1:
             return None
-        coefficients = basis[0]
-    elif len(subset) == 1:
-        coefficients = (zero_of(structure) + 1,)
-    else:
-        return None
-    scale = max(abs(float(x)) for x in coefficients)
-    if any(is_zero(x, scale) for x in coefficients):
-        return None
-    rows = [zero_of(structure)] * structure.n_joints
-    for i, x in zip(subset, coefficients, strict=True):
-        rows[i] = x
-    return orient(structure, tuple(rows))
+        scale = max(abs(float(x)) for x in basis[0])
+        if any(is_zero(x, scale) for x in basis[0]):
+            return None
+        rows = [self.zero] * self.structure.n_joints
+        for i, x in zip(subset, basis[0], strict=True):
+            rows[i] = x
+        return self.orient(tuple(rows))
+
+    def _unit_rows(self, subset: tuple[int, ...]) -> Vector:
+        return tuple(self.zero + (1 if i in subset else 0) for i in range(self.structure.n_joints))
+
+    def orient(self, rows: Vector) -> Equation:
+        """Scale c to the paper's form (primitive integers, or max |c| = 1), last row positive."""
+        scale = max(abs(float(x)) for x in rows)
+        used = tuple(i for i, x in enumerate(rows) if not is_zero(x, scale))
+        factor: Scalar = _primitive_factor(rows) if self.structure.exact else 1.0 / scale
+        if rows[used[-1]] < 0:
+            factor = -factor
+        rows = tuple(x * factor if i in used else self.zero for i, x in enumerate(rows))
+        matrix = self.structure.matrix
+        weights = tuple(
+            dot(rows, tuple(row[j] for row in matrix)) for j in range(self.structure.n_tendons)
+        )
+        return Equation(rows, weights, used)
+
+    def share(self, equation: Equation, group: frozenset[int]) -> Scalar:
+        """w_G . h_G: how the node's equation weighs the pretension of one child group."""
+        order = sorted(group)
+        return dot(tuple(equation.weights[j] for j in order), tuple(self.structure.h[j] for j in order))
+
+    def _splits(self, equation: Equation, group: frozenset[int]) -> bool:
+        scale = max(abs(float(x)) for x in equation.weights)
+        return not is_zero(self.share(equation, group), scale)
+
+    def _two_tendon_equations(self, group: frozenset[int], other: frozenset[int]) -> Iterator[Equation]:
+        """Equations with w = -e_i/h_i + e_j/h_j, i in one group and j in the other (always valid)."""
+        h, columns = self.structure.h, {j: k for k, j in enumerate(self.block.tendons)}
+        options = []
+        for i in sorted(group):
+            for j in sorted(other):
+                local = [
+                    -row[columns[i]] / h[i] + row[columns[j]] / h[j] for row in self._inverse
+                ]
+                rows = [self.zero] * self.structure.n_joints
+                for k, joint in enumerate(self.block.joints):
+                    rows[joint] = local[k]
+                options.append(self.orient(tuple(rows)))
+        fewest = min(len(e.used_rows) for e in options)
+        yield from (e for e in options if len(e.used_rows) == fewest)
 
 
-def orient(structure: Structure, rows: Vector) -> Equation:
-    """Scale c to the paper's form (primitive integers, or max |c| = 1) with its last row positive."""
-    exact = all(isinstance(x, Fraction) for x in rows)
-    scale = max(abs(float(x)) for x in rows)
-    used = tuple(i for i, x in enumerate(rows) if not is_zero(x, scale))
-    factor: Scalar = _primitive_factor(rows) if exact else 1.0 / scale
-    if rows[used[-1]] < 0:
-        factor = -factor
-    rows = tuple(x * factor if i in used else x * 0 for i, x in enumerate(rows))  # exact zeros
-    weights = tuple(
-        dot(rows, tuple(structure.matrix[i][j] for i in range(structure.n_joints)))
-        for j in range(structure.n_tendons)
-    )
-    return Equation(rows, weights, used)
-
-
-def zero_of(structure: Structure) -> Scalar:
-    """The zero of the structure's number type (exact ``Fraction`` or float)."""
-    return Fraction(0) if structure.exact else 0.0
+def _transposed_pseudo_inverse(structure: Structure, block: Block) -> Matrix:
+    """G (k x (k+1)) with ``c = G w`` solving ``A_b^T c = w`` for every w in the row space."""
+    sub = tuple(tuple(structure.matrix[i][j] for j in block.tendons) for i in block.joints)
+    if not structure.exact:
+        return tuple(tuple(float(x) for x in row) for row in np.linalg.pinv(np.array(sub, dtype=float).T))
+    gram = tuple(tuple(dot(a, b) for b in sub) for a in sub)  # A A^T, invertible (rank k)
+    columns = [solve(gram, col) for col in zip(*sub, strict=True)]  # (A A^T)^-1 A, by column
+    return tuple(tuple(col[r] for col in columns) for r in range(len(block.joints)))
 
 
 def _primitive_factor(rows: Vector) -> Fraction:
@@ -101,37 +141,3 @@ def _primitive_factor(rows: Vector) -> Fraction:
     denominator = lcm(*(f.denominator for f in fractions))
     numerator = gcd(*(int(f * denominator) for f in fractions))
     return Fraction(denominator, numerator)
-
-
-def share(structure: Structure, equation: Equation, group: frozenset[int]) -> Scalar:
-    """w_G . h_G: how the node's equation weighs the pretension of one child group."""
-    return dot(tuple(equation.weights[j] for j in sorted(group)), tuple(structure.h[j] for j in sorted(group)))
-
-
-def _splits(structure: Structure, equation: Equation, group: frozenset[int]) -> bool:
-    scale = max(abs(float(x)) for x in equation.weights)
-    return not is_zero(share(structure, equation, group), scale)
-
-
-def _two_tendon_equations(
-    structure: Structure, block: Block, group: frozenset[int], other: frozenset[int]
-) -> Iterator[Equation]:
-    """Equations with w = -e_i/h_i + e_j/h_j, i in one group and j in the other (always valid)."""
-    transposed = tuple(
-        tuple(structure.matrix[i][j] for i in block.joints) for j in block.tendons
-    )
-    position = {j: k for k, j in enumerate(block.tendons)}
-    zero = zero_of(structure)
-    best: list[Equation] = []
-    for i in sorted(group):
-        for j in sorted(other):
-            w = [zero] * len(block.tendons)
-            w[position[i]] = -1 / structure.h[i]
-            w[position[j]] = 1 / structure.h[j]
-            local = solve(transposed, tuple(w))
-            rows = [zero] * structure.n_joints
-            for k, joint in enumerate(block.joints):
-                rows[joint] = local[k]
-            best.append(orient(structure, tuple(rows)))
-    fewest = min(len(e.used_rows) for e in best)
-    yield from (e for e in best if len(e.used_rows) == fewest)

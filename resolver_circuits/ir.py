@@ -122,16 +122,23 @@ class Output:
     terms: tuple[Term, ...]
 
 
+#: Largest coefficient ratio a resolver may need before it counts as unbuildable: resistor
+#: values span about 1 kOhm to 1 MOhm, so gains beyond a 1000:1 spread need extra stages.
+MAX_GAIN_SPREAD = 1000.0
+
+
 @dataclass(frozen=True, slots=True)
 class Cost:
-    """What a resolver will cost as a circuit; compared in the order of the fields.
+    """What a resolver will cost as a circuit; compared in the order of the fields, after
+    a first test that the gain spread fits ``MAX_GAIN_SPREAD``.
 
     Attributes:
         torque_terms: torque inputs summed into nodes (fan-out of the input signals; the paper
             builds each node from as few rows of the structure as it can).
         depth: rectifier stages in series, leaf to root (latency, error build-up).
         resistors: weighted terms in all node arguments and outputs (one input resistor each).
-        gain_spread: largest over smallest |coefficient| (resistor ratio range).
+        gain_spread: largest over smallest |coefficient| at any one summing junction (a node
+            argument or a tendon output): the resistor ratio range one op-amp needs.
         row_order: sum of the structure rows used, lower = earlier rows (final tie-break).
     """
 
@@ -141,5 +148,7 @@ class Cost:
     gain_spread: float
     row_order: int
 
-    def key(self) -> tuple[int, int, int, float, int]:
-        return (self.torque_terms, self.depth, self.resistors, round(self.gain_spread, 9), self.row_order)
+    def key(self) -> tuple[bool, int, int, int, float, int]:
+        spread = round(self.gain_spread, 9)
+        too_wide = spread > MAX_GAIN_SPREAD
+        return (too_wide, self.torque_terms, self.depth, self.resistors, spread, self.row_order)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from resolver_circuits.equations import Equation, candidates, share
+from resolver_circuits.equations import Equation, EquationFinder
 from resolver_circuits.ir import (
     BiasInput,
     Cost,
@@ -36,22 +36,28 @@ class Tally:
     torque_terms: int = 0
     argument_terms: int = 0
     row_order: int = 0
-    smallest: float = float("inf")
-    largest: float = 0.0
+    spread: float = 1.0
 
     def __add__(self, other: Tally) -> Tally:
         return Tally(
             self.torque_terms + other.torque_terms,
             self.argument_terms + other.argument_terms,
             self.row_order + other.row_order,
-            min(self.smallest, other.smallest),
-            max(self.largest, other.largest),
+            max(self.spread, other.spread),
         )
 
 
-def tally_of(terms: tuple[Term, ...]) -> Tally:
-    sizes = [abs(float(t.coefficient)) for t in terms]
-    return Tally(smallest=min(sizes, default=float("inf")), largest=max(sizes, default=0.0))
+def tally_of(terms: tuple[Term, ...], scales: dict[int, float]) -> Tally:
+    """The gain spread of one summing junction: largest over smallest |coefficient|.
+
+    Each rectifier term is measured with its node's argument scaled to unit torque coefficients
+    (``scales``: max |c| per node), since the circuit is free to choose each argument's scale.
+    """
+    sizes = [
+        abs(float(t.coefficient)) * (scales[t.signal.node] if isinstance(t.signal, Rectified) else 1.0)
+        for t in terms
+    ]
+    return Tally(spread=max(sizes) / min(sizes) if sizes else 1.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,8 +77,10 @@ class Reducer:
         self.structure = structure
         self.block = block
         self._memo: dict[Tree, Resolved] = {}
+        self._finder = EquationFinder(structure, block)
         self._equations: dict[tuple[frozenset[int], frozenset[int]], list[Equation]] = {}
         self._next_index = first_index
+        self.scales: dict[int, float] = {}  # max |c| per node index, for gain spreads
 
     def resolve(self, tree: Tree) -> Resolved:
         """Resolve a subtree, children first; node indices follow creation order."""
@@ -91,7 +99,7 @@ class Reducer:
         shares = {**first.shares, **second.shares}
         key = (tree.first.tendons, tree.second.tendons)
         if key not in self._equations:
-            self._equations[key] = candidates(self.structure, self.block, *key)
+            self._equations[key] = self._finder.candidates(*key)
         options = [self._node_for(tree, e, shares, first, second) for e in self._equations[key]]
         node, equation = min(options, key=lambda o: _node_rank(o[0], o[1]))
         self._next_index += 1
@@ -101,14 +109,15 @@ class Reducer:
                 added = Term(gain * self.structure.h[i], Rectified(node.index, polarity))
                 shares[i] = combine((*shares[i], added))
         own = Tally(len(equation.used_rows), len(node.argument), sum(equation.used_rows))
-        tally = first.tally + second.tally + own + tally_of(node.argument)
+        self.scales[node.index] = max(abs(float(c)) for c in node.rows)
+        tally = first.tally + second.tally + own + tally_of(node.argument, self.scales)
         nodes = (*first.nodes, *second.nodes, node)
         return Resolved(nodes, shares, tally, tree.depth)
 
     def _node_for(
         self, tree: Split, equation: Equation, shares: Shares, first: Resolved, second: Resolved
     ) -> tuple[Node, Equation]:
-        s_first = share(self.structure, equation, tree.first.tendons)
+        s_first = self._finder.share(equation, tree.first.tendons)
         low, high = (tree.first, tree.second) if s_first < 0 else (tree.second, tree.first)
         s = abs(s_first)
         terms = [Term(c, TorqueInput(j)) for j, c in enumerate(equation.rows) if c != 0]
@@ -145,9 +154,9 @@ def outputs_of(structure: Structure, resolved: Resolved) -> tuple[Output, ...]:
 def cost_of(structure: Structure, resolved: Resolved) -> Cost:
     """The circuit cost of one resolved block (see ``Cost``)."""
     outputs = outputs_of(structure, resolved)
+    scales = {node.index: max(abs(float(c)) for c in node.rows) for node in resolved.nodes}
     tally = resolved.tally
     for output in outputs:
-        tally = tally + tally_of(output.terms)
+        tally = tally + tally_of(output.terms, scales)
     resistors = tally.argument_terms + sum(len(o.terms) for o in outputs)
-    spread = tally.largest / tally.smallest if tally.largest else 1.0
-    return Cost(tally.torque_terms, resolved.depth, resistors, spread, tally.row_order)
+    return Cost(tally.torque_terms, resolved.depth, resistors, tally.spread, tally.row_order)

@@ -3,15 +3,17 @@
 Every full binary tree over a block's tendons gives the same tension function (DESIGN.md
 section 2, fact 3); trees differ in circuit cost (``ir.Cost``, compared field by field). Blocks of
 up to ``EXHAUSTIVE_TENDONS`` tendons are searched exhaustively ((2m-3)!! trees: 105 for m = 5).
-Larger blocks are built greedily, as the paper reduces by hand: at each step merge the two
-subtrees whose joint equation is cheapest (fewest structure rows, then shallowest, fewest terms).
+Larger blocks are built greedily into a balanced tree: depth (rectifiers in series) is what
+grows error and latency with n, so each merge first keeps the tree shallow, then picks, as the
+paper does by hand, the pair whose joint equation uses the fewest structure rows, then the fewest
+terms and the smallest gain spread.
 """
 
 from __future__ import annotations
 
 from itertools import combinations
 
-from resolver_circuits.ir import Cost
+from resolver_circuits.ir import MAX_GAIN_SPREAD, Cost
 from resolver_circuits.reduction import Reducer, Resolved, cost_of
 from resolver_circuits.structure import Block, Structure
 from resolver_circuits.trees import Leaf, Split, Tree, all_trees
@@ -50,12 +52,14 @@ def _greedy(structure: Structure, block: Block, reducer: Reducer) -> tuple[Tree,
     return tree, cost_of(structure, reducer.resolve(tree)), compared
 
 
-def _merge_rank(resolved: Resolved, reducer: Reducer, a: Tree, b: Tree) -> tuple[int, int, int, int]:
+def _merge_rank(resolved: Resolved, reducer: Reducer, a: Tree, b: Tree) -> tuple[float, ...]:
     parts = reducer.resolve(a).tally + reducer.resolve(b).tally
     own = resolved.tally
     return (
-        own.torque_terms - parts.torque_terms,
+        own.spread > MAX_GAIN_SPREAD,
         resolved.depth,
+        own.torque_terms - parts.torque_terms,
         own.argument_terms - parts.argument_terms,
+        round(own.spread, 9),
         own.row_order - parts.row_order,
     )
