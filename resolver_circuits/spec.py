@@ -14,6 +14,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.errors import SpecError
 from resolver_circuits.structure import Structure
 
@@ -44,7 +45,7 @@ class Spec:
     structure: Structure
     max_torque_nm: tuple[float, ...]
     motors: Motors | None = None
-    circuit: Mapping[str, Any] = field(default_factory=dict)
+    circuit: CircuitOptions = field(default_factory=CircuitOptions)
     source: str = ""
 
     @property
@@ -111,7 +112,11 @@ def parse_spec(text: str, source: str = "spec") -> Spec:
     circuit = table.get("circuit", {})
     if not isinstance(circuit, dict):
         raise SpecError(f"{source}: [circuit] must be a table")
-    return Spec(structure, max_torque, motors, circuit, source)
+    try:
+        options = CircuitOptions.from_table(circuit)
+    except SpecError as error:
+        raise SpecError(f"{source}: {error}") from None
+    return Spec(structure, max_torque, motors, options, source)
 
 
 def _check_keys(table: Mapping[str, Any], required: Sequence[str], optional: Sequence[str], where: str) -> None:

@@ -1,0 +1,65 @@
+"""The circuit as designed, evaluated with ideal op-amps and diodes: the error that E-series
+rounding alone causes (the *nominal design error*), before any SPICE model is involved.
+
+It reads only the ``Circuit`` model (parts, nets, stages), so it checks the lowering
+independently of the resolver IR that produced it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from resolver_circuits.circuit.model import Circuit
+
+
+def _ohms(circuit: Circuit, group: tuple[str, ...]) -> float:
+    return sum(circuit.part(d).ohm for d in group)
+
+
+def evaluate_circuit(circuit: Circuit, pin_volts: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Every net's voltage for the given input pin voltages (ideal op-amps and diodes)."""
+    volts = dict(pin_volts)
+    for stage in circuit.stages:
+        current = sum(
+            volts[net] / _ohms(circuit, group) for net, group in zip(stage.sources, stage.inputs, strict=True)
+        )
+        current = np.asarray(current, dtype=float)
+        if stage.role == "node":
+            neg, pos = stage.outputs[1], stage.outputs[2]
+            volts[neg] = -_ohms(circuit, stage.feedback[0]) * np.maximum(current, 0.0)
+            volts[pos] = _ohms(circuit, stage.feedback[1]) * np.maximum(-current, 0.0)
+        else:
+            volts[stage.outputs[0]] = -_ohms(circuit, stage.feedback[0]) * current
+    return volts
+
+
+@dataclass(frozen=True, slots=True)
+class NominalError:
+    """Max and RMS error of the ideal-parts circuit against the digital resolver, % of FS."""
+
+    max_pct_fs: float
+    rms_pct_fs: float
+    points: int
+
+
+def pin_voltages(circuit: Circuit, tau: np.ndarray, bias: np.ndarray) -> dict[str, np.ndarray]:
+    """Input pin voltages (volts_per_unit x quantity) for torques (N, n) and biases (N,)."""
+    pins = {p.name: p for p in circuit.pins}
+    taus = [p for p in circuit.pins if p.name.startswith("tau_")]
+    volts = {p.name: p.volts_per_unit * tau[:, k] for k, p in enumerate(taus)}
+    volts["delta"] = pins["delta"].volts_per_unit * bias
+    return volts
+
+
+def nominal_error(circuit: Circuit, tensions: np.ndarray, tau: np.ndarray, bias: np.ndarray, tendons: tuple[str, ...]) -> NominalError:
+    """Compare the ideal-parts circuit with reference tensions (N, m) at the same inputs."""
+    volts = evaluate_circuit(circuit, pin_voltages(circuit, tau, bias))
+    fs_v = float(circuit.summary["signal_full_scale_v"])
+    errors = []
+    for k, tendon in enumerate(tendons):
+        pin = next(p for p in circuit.pins if p.name == f"f_{tendon}")
+        errors.append((volts[pin.name] - pin.volts_per_unit * tensions[:, k]) / fs_v * 100.0)
+    stacked = np.abs(np.array(errors))
+    return NominalError(float(stacked.max()), float(np.sqrt(np.mean(stacked**2))), int(tau.shape[0]))

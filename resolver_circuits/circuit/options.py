@@ -1,0 +1,93 @@
+"""Options of the circuit lowering: the spec's ``[circuit]`` table, validated, with defaults."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
+
+from resolver_circuits.errors import SpecError
+
+OPAMP_MODELS = ("ideal", "tl07x", "opa2277")
+RESISTOR_SERIES = ("E24", "E96", "E192")
+PACKAGES = ("quad", "dual")
+
+
+@dataclass(frozen=True, slots=True)
+class CircuitOptions:
+    """How to build the circuit.
+
+    Attributes:
+        opamp: op-amp model preset (``ideal``, ``tl07x``, ``opa2277``).
+        supply_v: symmetric rails, +-supply_v.
+        input_full_scale_v: pin voltage at the torque box's edge (|tau_i| = max_torque_i).
+        signal_full_scale_v: largest intended swing of every internal node and output.
+        max_bias_n: pretension delta at the bias pin's full scale; 0 = a quarter of the largest
+            tension bound.
+        resistor_series: E-series of every resistor.
+        resistor_target_ohm: the smallest resistor at each op-amp junction.
+        resistor_max_ohm: no resistor above this value.
+        series_pairs: allow two resistors in series where one E-value misses its ratio.
+        pair_threshold: relative value error above which a series pair is used.
+        package: op-amp package, ``quad`` (4 sections) or ``dual`` (2).
+    """
+
+    opamp: str = "tl07x"
+    supply_v: float = 15.0
+    input_full_scale_v: float = 10.0
+    signal_full_scale_v: float = 10.0
+    max_bias_n: float = 0.0
+    resistor_series: str = "E96"
+    resistor_target_ohm: float = 10e3
+    resistor_max_ohm: float = 1e6
+    series_pairs: bool = True
+    pair_threshold: float = 2e-4
+    package: str = "quad"
+
+    def __post_init__(self) -> None:
+        choices = {"opamp": OPAMP_MODELS, "resistor_series": RESISTOR_SERIES, "package": PACKAGES}
+        for key, allowed in choices.items():
+            if getattr(self, key) not in allowed:
+                raise SpecError(f"circuit.{key} is {getattr(self, key)!r}; choose one of {', '.join(allowed)}")
+        for key in ("supply_v", "input_full_scale_v", "signal_full_scale_v", "resistor_target_ohm", "resistor_max_ohm", "pair_threshold"):
+            value = getattr(self, key)
+            if not math.isfinite(value) or value <= 0:
+                raise SpecError(f"circuit.{key} is {value!r}; expected a positive number")
+        if not math.isfinite(self.max_bias_n) or self.max_bias_n < 0:
+            raise SpecError(f"circuit.max_bias_n is {self.max_bias_n!r}; expected >= 0 (0 = automatic)")
+        if self.input_full_scale_v >= self.supply_v:
+            raise SpecError(
+                f"circuit.input_full_scale_v ({self.input_full_scale_v} V) must be below the rails "
+                f"(+-{self.supply_v} V)"
+            )
+        if not 1e3 <= self.resistor_target_ohm < self.resistor_max_ohm <= 10e6:
+            raise SpecError("circuit resistor range must satisfy 1 kOhm <= resistor_target_ohm < resistor_max_ohm <= 10 MOhm")
+
+    @classmethod
+    def from_table(cls, table: Mapping[str, Any], **overrides: Any) -> CircuitOptions:
+        """Validate a ``[circuit]`` table (unknown keys are errors), then apply overrides."""
+        known = {f.name: f for f in fields(cls)}
+        values: dict[str, Any] = {}
+        for key, value in {**table, **{k: v for k, v in overrides.items() if v is not None}}.items():
+            if key not in known:
+                close = difflib.get_close_matches(key, list(known), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else f"; known keys: {', '.join(known)}"
+                raise SpecError(f"unknown key circuit.{key}{hint}")
+            values[key] = _typed(key, value, type(getattr(cls(), key)))
+        return cls(**values)
+
+
+def _typed(key: str, value: Any, kind: type) -> Any:
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise SpecError(f"circuit.{key} must be true or false")
+        return value
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise SpecError(f"circuit.{key} is {value!r}; expected a number")
+        return float(value)
+    if not isinstance(value, str):
+        raise SpecError(f"circuit.{key} is {value!r}; expected a string")
+    return value

@@ -1,0 +1,188 @@
+"""Polarity planning: which sign each node computes, and what feeds every summing junction.
+
+Every op-amp input here is an inverting summing junction (a virtual ground): precision
+rectifier outputs must only drive virtual grounds, or the off branch leaks into its own
+junction. Such a junction sums its inputs with positive weights only. A rectifier whose junction
+computes ``u = sigma x`` offers ``-O+(u)`` (its negative branch) and ``+O-(u)`` (its positive
+branch); their sum is ``-u``, a linear signal, so a node can supply ``-x`` to later stages
+without an inverter (the paper's identities ``O+(x) - O-(x) = x``). An output summer computes
+``-sum(inputs)``, so its inputs must add up to ``-F_i``.
+
+For each junction, a linear program (HiGHS) finds non-negative weights over the available
+signals that hit the target exactly, minimising the summed weight (few resistors). Nodes are
+planned in evaluation order; a node that cannot be fed yet waits for the others, and only when
+nothing else helps is an inverter added, for the input that unblocks the most junctions. The
+bias always needs one inverter: outputs need ``-delta`` and nothing else supplies it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linprog
+
+from resolver_circuits.circuit.signals import Basis
+from resolver_circuits.errors import CircuitError
+from resolver_circuits.ir import Polarity
+from resolver_circuits.resolver import Resolver
+
+#: Kinds of source a junction can take.
+TORQUE, BIAS, INVERTED_TORQUE, INVERTED_BIAS, RECT_NEG, RECT_POS = (
+    "tau", "delta", "-tau", "-delta", "rect-", "rect+",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Source:
+    """A signal available to junctions: an input pin, an inverter, or a rectifier branch.
+
+    ``index`` is the joint (torque kinds), the node (rectifier kinds) or 0 (bias kinds).
+    """
+
+    kind: str
+    index: int
+
+
+@dataclass(frozen=True, slots=True)
+class Junction:
+    """One op-amp's summing junction: its role, its sign choice and its weighted inputs.
+
+    ``role`` is ``node``, ``output`` or ``inverter``; ``index`` the node, tendon or source.
+    For a node, the junction sums to ``sigma * x_node``; for an output to ``-F_tendon``; for an
+    inverter to the negated source. Weights are in newtons of signal per newton of target.
+    """
+
+    role: str
+    index: int
+    sigma: int
+    inputs: tuple[tuple[Source, float], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    """Every junction in build order (inverters first), and what the plan had to add."""
+
+    junctions: tuple[Junction, ...]
+    inverters: tuple[Source, ...]
+
+    @property
+    def opamps(self) -> int:
+        return len(self.junctions)
+
+    def node(self, index: int) -> Junction:
+        return next(j for j in self.junctions if j.role == "node" and j.index == index)
+
+
+def source_vector(basis: Basis, source: Source, sigmas: dict[int, int]) -> np.ndarray:
+    """What a source carries, in the canonical basis."""
+    if source.kind == TORQUE:
+        return basis.torque(source.index)
+    if source.kind == INVERTED_TORQUE:
+        return -basis.torque(source.index)
+    if source.kind == BIAS:
+        return basis.bias()
+    if source.kind == INVERTED_BIAS:
+        return -basis.bias()
+    sigma = sigmas[source.index]
+    if source.kind == RECT_NEG:
+        return -basis.rectified(source.index, Polarity.PLUS, sigma)
+    return basis.rectified(source.index, Polarity.MINUS, sigma)
+
+
+def solve_junction(basis: Basis, target: np.ndarray, sources: list[Source], sigmas: dict[int, int]) -> tuple[tuple[Source, float], ...] | None:
+    """Non-negative weights over ``sources`` summing to ``target`` exactly, or None."""
+    if not sources:
+        return None
+    matrix = np.column_stack([source_vector(basis, s, sigmas) for s in sources])
+    norms = np.max(np.abs(matrix), axis=0)
+    result = linprog(np.ones(len(sources)), A_eq=matrix / norms, b_eq=target, bounds=(0, None), method="highs")
+    if result.status != 0:
+        return None
+    weights = result.x / norms
+    keep = weights > 1e-9 * max(float(np.max(weights)), 1e-300)
+    chosen = [(s, float(w)) for s, w, k in zip(sources, weights, keep, strict=True) if k]
+    residual = np.max(np.abs(sum(w * source_vector(basis, s, sigmas) for s, w in chosen) - target))
+    if residual > 1e-9 * max(1.0, float(np.max(np.abs(target)))):
+        return None
+    return tuple(chosen)
+
+
+def plan(resolver: Resolver, basis: Basis) -> Plan:
+    """Plan every junction of the resolver's circuit (see the module docstring).
+
+    Raises:
+        CircuitError: no plan exists even with every input inverted (cannot happen for a
+            valid resolver; reported rather than hidden).
+    """
+    n = resolver.structure.n_joints
+    sources = [Source(TORQUE, j) for j in range(n)] + [Source(BIAS, 0)]
+    sigmas: dict[int, int] = {}
+    done: list[Junction] = []
+    inverters: list[Source] = []
+    pending = [node.index for node in resolver.nodes]
+    while pending:
+        progress = _plan_ready_nodes(basis, pending, sources, sigmas, done)
+        if progress:
+            continue
+        inverter = _best_inverter(basis, pending, sources, sigmas, n)
+        if inverter is None:
+            raise CircuitError(f"no polarity plan feeds node x{pending[0] + 1}, even with inverted inputs")
+        inverters.append(inverter)
+        sources.insert(n + len(inverters) - 1, inverter)
+    outputs = _plan_outputs(resolver, basis, sources, sigmas, inverters)
+    inverter_junctions = [Junction("inverter", i, -1, ((_plain(s), 1.0),)) for i, s in enumerate(inverters)]
+    return Plan(tuple(inverter_junctions + done + outputs), tuple(inverters))
+
+
+def _plain(inverted: Source) -> Source:
+    return Source(TORQUE if inverted.kind == INVERTED_TORQUE else BIAS, inverted.index)
+
+
+def _plan_ready_nodes(basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], done: list[Junction]) -> bool:
+    """Plan every pending node that can be fed now; True if any was."""
+    progress = False
+    for node in list(pending):
+        best: tuple[int, int, tuple[tuple[Source, float], ...]] | None = None
+        for sigma in (1, -1):
+            inputs = solve_junction(basis, sigma * basis.arguments[node], sources, sigmas)
+            if inputs is not None and (best is None or len(inputs) < best[0]):
+                best = (len(inputs), sigma, inputs)
+        if best is None:
+            continue
+        _, sigma, inputs = best
+        sigmas[node] = sigma
+        done.append(Junction("node", node, sigma, inputs))
+        sources.extend([Source(RECT_NEG, node), Source(RECT_POS, node)])
+        pending.remove(node)
+        progress = True
+    return progress
+
+
+def _best_inverter(basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], n: int) -> Source | None:
+    best: tuple[int, Source] | None = None
+    for joint in range(n):
+        candidate = Source(INVERTED_TORQUE, joint)
+        if candidate in sources:
+            continue
+        trial = [*sources, candidate]
+        fed = sum(
+            any(solve_junction(basis, s * basis.arguments[k], trial, sigmas) is not None for s in (1, -1))
+            for k in pending
+        )
+        if fed and (best is None or fed > best[0]):
+            best = (fed, candidate)
+    return best[1] if best else None
+
+
+def _plan_outputs(resolver: Resolver, basis: Basis, sources: list[Source], sigmas: dict[int, int], inverters: list[Source]) -> list[Junction]:
+    if Source(INVERTED_BIAS, 0) not in sources:
+        inverters.append(Source(INVERTED_BIAS, 0))
+        sources.append(Source(INVERTED_BIAS, 0))
+    junctions = []
+    for output in resolver.outputs:
+        inputs = solve_junction(basis, -basis.of_terms(output.terms), sources, sigmas)
+        if inputs is None:
+            raise CircuitError(f"no polarity plan feeds the output of tendon {resolver.structure.tendons[output.tendon]}")
+        junctions.append(Junction("output", output.tendon, 1, inputs))
+    return junctions
