@@ -204,8 +204,11 @@ def check_transient(
     inputs = _input_voltages(spec, interface, tau, bias_n)
     step = max_step_s if max_step_s is not None else float(times[1] - times[0]) / 4.0
     start = time.perf_counter()
+    # one more (held) sample past the end: the filesource then has data for all of t <= t_stop
+    padded_t = np.append(times, 2.0 * times[-1] - times[-2])
+    padded = {p: np.append(v, v[-1]) for p, v in inputs.items()}
     t_spice, out = transient(
-        netlist, interface, times, inputs, float(times[-1]), step, session=session
+        netlist, interface, padded_t, padded, float(times[-1]), step, session=session
     )
     runtime = time.perf_counter() - start
     circuit = {p: np.interp(times, t_spice, v) for p, v in out.items()}

@@ -1,0 +1,128 @@
+"""``resolver-circuits simulate`` in-process: files, summary numbers, atomicity, bad inputs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from resolver_circuits.cli import main
+from resolver_circuits.spec import builtin
+from resolver_circuits.transient_check import circuit_for
+
+SUMMARY_KEYS = {
+    "final_tracking_error_rad",
+    "min_tension_with_pretension_N",
+    "min_tension_without_pretension_N",
+    "peak_motor_torque_Nm",
+    "circuit_max_error_pct_fs",
+    "bias_n",
+    "runtime_s",
+}
+
+
+def summary(out: Path) -> dict[str, object]:
+    data: dict[str, object] = json.loads((out / "summary.json").read_text())
+    return data
+
+
+def test_default_scenario_with_the_behavioural_circuit(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.3", "--model", "behavioral"]
+    assert main(argv) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [
+        "paper-3dof-circuit-error.svg",
+        "paper-3dof-joints.svg",
+        "paper-3dof-motor-torques.svg",
+        "paper-3dof-tendon-forces.svg",
+        "paper-3dof-with-pretension.csv",
+        "paper-3dof-without-pretension.csv",
+        "summary.json",
+    ]
+    data = summary(out)
+    assert set(data) >= SUMMARY_KEYS
+    assert data["min_tension_with_pretension_N"] >= 0.0  # type: ignore[operator]
+    assert data["min_tension_without_pretension_N"] < 0.0  # type: ignore[operator]
+    assert data["circuit_max_error_pct_fs"] < 0.01  # type: ignore[operator]
+    assert data["bias_n"] == pytest.approx(0.1674, abs=5e-4)
+    rows = (out / "paper-3dof-with-pretension.csv").read_text().splitlines()
+    assert len(rows) == 1 + 301
+    assert rows[0].startswith("t_s,theta_rad_q3,") and "motor_torque_nm_f4" in rows[0]
+
+
+def test_outputs_are_deterministic_and_no_circuit_gives_null(tmp_path: Path) -> None:
+    runs = [tmp_path / "a", tmp_path / "b"]
+    for out in runs:
+        assert main(["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]) == 0
+    for path in sorted(runs[0].iterdir()):
+        other = runs[1] / path.name
+        if path.name == "summary.json":
+            first, second = summary(path.parent), summary(other.parent)
+            first.pop("runtime_s"), second.pop("runtime_s")
+            assert first == second
+            assert first["circuit_max_error_pct_fs"] is None
+        else:
+            assert path.read_bytes() == other.read_bytes(), path.name
+
+
+def test_structure_override(tmp_path: Path) -> None:
+    out = tmp_path / "pt"
+    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.2"]
+    assert main([*argv, "--structure", "pseudo-triangular", "--model", "behavioral"]) == 0
+    data = summary(out)
+    assert data["tree"] == "(((f1,f2),f3),f4)"
+    assert data["circuit_max_error_pct_fs"] < 0.01  # type: ignore[operator]
+
+
+def test_netlist_and_interface_files(tmp_path: Path) -> None:
+    circuit = circuit_for(builtin("fully-coupled"), "behavioral")
+    (tmp_path / "r.cir").write_text(circuit.netlist)
+    (tmp_path / "r.json").write_text(json.dumps(circuit.interface))
+    out = tmp_path / "files"
+    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]
+    argv += ["--netlist", str(tmp_path / "r.cir"), "--interface", str(tmp_path / "r.json")]
+    assert main(argv) == 0
+    assert summary(out)["circuit_max_error_pct_fs"] < 0.01  # type: ignore[operator]
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--structure", "one-dof"], "has 1 joints but scenario"),
+        (["--structure", "no-such-spec"], "neither a spec file nor a built-in"),
+        (["--model", "tl07x"], "resolver-circuits build"),
+        (["--netlist", "x.cir"], "--interface"),
+        (["--t-stop", "-1"], "--t-stop"),
+    ],
+)
+def test_bad_inputs_give_one_line_and_status_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str], message: str
+) -> None:
+    out = tmp_path / "bad"
+    assert main(["simulate", "paper-3dof", "-o", str(out), *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err
+    assert not out.exists()
+
+
+def test_missing_scenario(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", str(tmp_path / "none.toml"), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "neither a file nor a built-in" in err[0]
+
+
+def test_a_failing_circuit_leaves_no_files(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    circuit = circuit_for(builtin("fully-coupled"), "behavioral")
+    broken = circuit.netlist.replace("b_x0 x0 0 v=", "b_x0 x0 0 v=nosuchfunction(1)+")
+    (tmp_path / "r.cir").write_text(broken)
+    (tmp_path / "r.json").write_text(json.dumps(circuit.interface))
+    out = tmp_path / "out"
+    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]
+    argv += ["--netlist", str(tmp_path / "r.cir"), "--interface", str(tmp_path / "r.json")]
+    assert main(argv) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) >= 1
+    assert not out.exists() or not any(out.iterdir())
