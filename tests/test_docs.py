@@ -1,4 +1,4 @@
-"""docs/usage.md runs: every ```python block, and every ```console block of CLI calls.
+"""docs/usage.md and docs/theory.md run: every ```python block and ```console block of CLI calls.
 
 The blocks run in document order in one namespace, in a fresh working folder:
 
@@ -73,17 +73,25 @@ def test_parser_finds_fences() -> None:
     ]
 
 
-def test_usage_md_runs(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize(
+    ("page", "kinds", "at_least"),
+    [("usage.md", {"python", "console", "toml"}, 8), ("theory.md", {"console", "toml"}, 7)],
+)
+def test_doc_runs(
+    page: str,
+    kinds: set[str],
+    at_least: int,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    found = blocks(DOCS / "usage.md")
-    kinds = {b.language for b in found}
-    assert {"python", "console", "toml"} <= kinds
+    found = blocks(DOCS / page)
+    assert kinds <= {b.language for b in found}
     namespace: dict[str, object] = {"__name__": "usage_md"}
     ran = 0
     for block in found:
-        where = f"docs/usage.md line {block.line}"
+        where = f"docs/{page} line {block.line}"
         if block.language == "toml":
             first = block.text.splitlines()[0]
             match = FILE_COMMENT.match(first)
@@ -100,4 +108,4 @@ def test_usage_md_runs(
                 assert status == (2 if error else 0), (where, argv, printed)
                 assert printed == expected, (where, argv)
                 ran += 1
-    assert ran >= 8
+    assert ran >= at_least
