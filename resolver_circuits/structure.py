@@ -241,7 +241,9 @@ def _check_rank(s: Structure, block: Block) -> None:
         basis = [block.joints[k] for k in range(len(rows))]
         combo = solve(tuple(zip(*rows, strict=True)), candidate[-1])
         terms = " + ".join(
-            f"{format_scalar(c)}*{s.joints[b]}" for c, b in zip(combo, basis, strict=True) if c != 0
+            ("" if c == 1 else f"{format_scalar(c)}*") + s.joints[b]
+            for c, b in zip(combo, basis, strict=True)
+            if c != 0
         )
         raise StructureError(
             f"joint rows are dependent: {s.joints[i]} = {terms or '0'}; the tendons cannot produce "

@@ -177,6 +177,14 @@ BAD_SPECS = {
         GOOD.replace("[[-1, 1, 0], [-1, -1, 1]]", "[[-1, 1, 1], [-2, 2, 2]]"),
         ["joint rows are dependent: q2 = 2*q1", "rank 1, need 2"],
     ),
+    "dependent rows, sum": (
+        GOOD.replace("[[-1, 1, 0], [-1, -1, 1]]", "[[-1, 1, 0, 0], [0, 0, -1, 1], [-1, 1, -1, 1]]")
+        .replace("[0.01, 0.02]", "[0.01, 0.02, 0.03]")
+        .replace("[0.05, 0.05]", "0.05")
+        .replace('joints = ["q1", "q2"]\n', "")
+        .replace('tendons = ["f1", "f2", "f3"]\n', ""),
+        ["joint rows are dependent: q3 = q1 + q2;", "rank 2, need 3"],
+    ),
     "unrouted tendon": (
         GOOD.replace("[[-1, 1, 0], [-1, -1, 1]]", "[[-1, 1, 0], [1, -1, 0]]"),
         ["tendon f3 crosses no joint", "route it or remove it"],
