@@ -110,13 +110,17 @@ def _interface(
 ) -> dict[str, Any]:
     structure = resolver.structure
     inputs: dict[str, Any] = {
-        f"tau_{j}": {"units": "N*m", "volts_per_unit": FULL_SCALE_V / m, "max": m}
+        f"tau_{j}": {"units": "N*m", "volts_per_unit": FULL_SCALE_V / m, "full_scale": m}
         for j, m in zip(structure.joints, max_torque_nm, strict=True)
     }
-    inputs["delta"] = {"units": "N", "volts_per_unit": FULL_SCALE_V / max_bias_n, "max": max_bias_n}
+    inputs["delta"] = {
+        "units": "N",
+        "volts_per_unit": FULL_SCALE_V / max_bias_n,
+        "full_scale": max_bias_n,
+    }
     f_vpu = _floor3(FULL_SCALE_V / f_bound_n)
     outputs: dict[str, Any] = {
-        f"f_{t}": {"units": "N", "volts_per_unit": f_vpu, "max": f_bound_n}
+        f"f_{t}": {"units": "N", "volts_per_unit": f_vpu, "full_scale": f_bound_n}
         for t in structure.tendons
     }
     if motors is not None:
@@ -125,7 +129,7 @@ def _interface(
             outputs[f"xi_{t}"] = {
                 "units": "N*m",
                 "volts_per_unit": _floor3(FULL_SCALE_V / xi_max),
-                "max": xi_max,
+                "full_scale": xi_max,
             }
     pins = [*inputs, *outputs, "vcc", "vee"]
     _check_names(pins)

@@ -9,11 +9,11 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from resolver_circuits.commands import check, demo, derive, simulate
+from resolver_circuits.commands import build, check, demo, derive, simulate
 from resolver_circuits.errors import ResolverCircuitsError
 
 EXIT_USAGE = 2
-SUBCOMMANDS = (derive, check, demo, simulate)
+SUBCOMMANDS = (derive, check, build, demo, simulate)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -46,7 +46,7 @@ class EquationFinder:
         self._inverse = _transposed_pseudo_inverse(structure, block)
 
     def candidates(self, group: frozenset[int], other: frozenset[int]) -> list[Equation]:
-        """The sparsest equations (fewest structure rows) that resolve ``group | other``; never empty."""
+        """The sparsest equations (fewest rows) that resolve ``group | other``; never empty."""
         outside = [j for j in self.block.tendons if j not in group | other]
         found: list[Equation] = []
         budget = SUBSET_BUDGET
@@ -103,21 +103,23 @@ class EquationFinder:
     def share(self, equation: Equation, group: frozenset[int]) -> Scalar:
         """w_G . h_G: how the node's equation weighs the pretension of one child group."""
         order = sorted(group)
-        return dot(tuple(equation.weights[j] for j in order), tuple(self.structure.h[j] for j in order))
+        return dot(
+            tuple(equation.weights[j] for j in order), tuple(self.structure.h[j] for j in order)
+        )
 
     def _splits(self, equation: Equation, group: frozenset[int]) -> bool:
         scale = max(abs(float(x)) for x in equation.weights)
         return not is_zero(self.share(equation, group), scale)
 
-    def _two_tendon_equations(self, group: frozenset[int], other: frozenset[int]) -> Iterator[Equation]:
-        """Equations with w = -e_i/h_i + e_j/h_j, i in one group and j in the other (always valid)."""
+    def _two_tendon_equations(
+        self, group: frozenset[int], other: frozenset[int]
+    ) -> Iterator[Equation]:
+        """Equations with w = -e_i/h_i + e_j/h_j, i in one group, j in the other (always valid)."""
         h, columns = self.structure.h, {j: k for k, j in enumerate(self.block.tendons)}
         options = []
         for i in sorted(group):
             for j in sorted(other):
-                local = [
-                    -row[columns[i]] / h[i] + row[columns[j]] / h[j] for row in self._inverse
-                ]
+                local = [-row[columns[i]] / h[i] + row[columns[j]] / h[j] for row in self._inverse]
                 rows = [self.zero] * self.structure.n_joints
                 for k, joint in enumerate(self.block.joints):
                     rows[joint] = local[k]
@@ -130,7 +132,9 @@ def _transposed_pseudo_inverse(structure: Structure, block: Block) -> Matrix:
     """G (k x (k+1)) with ``c = G w`` solving ``A_b^T c = w`` for every w in the row space."""
     sub = tuple(tuple(structure.matrix[i][j] for j in block.tendons) for i in block.joints)
     if not structure.exact:
-        return tuple(tuple(float(x) for x in row) for row in np.linalg.pinv(np.array(sub, dtype=float).T))
+        return tuple(
+            tuple(float(x) for x in row) for row in np.linalg.pinv(np.array(sub, dtype=float).T)
+        )
     gram = tuple(tuple(dot(a, b) for b in sub) for a in sub)  # A A^T, invertible (rank k)
     columns = [solve(gram, col) for col in zip(*sub, strict=True)]  # (A A^T)^-1 A, by column
     return tuple(tuple(col[r] for col in columns) for r in range(len(block.joints)))

@@ -31,12 +31,19 @@ class Program:
     sparse_outputs: tuple[SparseRow, ...]
 
 
-def compile_program(radii_m: Sequence[float], nodes: Sequence[Node], outputs: Sequence[Output]) -> Program:
+def compile_program(
+    radii_m: Sequence[float], nodes: Sequence[Node], outputs: Sequence[Output]
+) -> Program:
     """Lower the IR to dense rows over ``[t_1..t_n, O+(x_0), O-(x_0), ..., O-(x_K-1)]``."""
     n, size = len(radii_m), len(radii_m) + 2 * len(nodes)
     node_rows = [_dense(node.argument, n, size)[: n + 2 * node.index] for node in nodes]
     output_matrix = np.array([_dense(o.terms, n, size) for o in outputs]).reshape(-1, size)
-    bias = np.array([sum(float(t.coefficient) for t in o.terms if isinstance(t.signal, BiasInput)) for o in outputs])
+    bias = np.array(
+        [
+            sum(float(t.coefficient) for t in o.terms if isinstance(t.signal, BiasInput))
+            for o in outputs
+        ]
+    )
     return Program(
         radii_m=np.asarray(radii_m, dtype=float),
         node_rows=tuple(node_rows),
@@ -75,7 +82,9 @@ def evaluate(program: Program, tau: object, bias: float = 0.0) -> np.ndarray:
     if array.ndim == 1 and array.shape[0] == n:
         return _evaluate_one(program, array, float(bias))
     if array.ndim != 2 or array.shape[1] != n:
-        raise InputError(f"tau has shape {array.shape}; expected ({n},) or (N, {n}) joint torques in N*m")
+        raise InputError(
+            f"tau has shape {array.shape}; expected ({n},) or (N, {n}) joint torques in N*m"
+        )
     if not np.all(np.isfinite(array)):
         raise InputError("tau contains NaN or infinite values; joint torques must be finite")
     state = np.empty((n + 2 * len(program.node_rows), array.shape[0]))
@@ -100,3 +109,16 @@ def _evaluate_one(program: Program, tau: np.ndarray, bias: float) -> np.ndarray:
         state += (plus, plus - x)
     forces = [sum([c * state[i] for i, c in row]) for row in program.sparse_outputs]
     return np.array(forces) + program.bias_column * bias
+
+
+def node_arguments(program: Program, tau: np.ndarray) -> np.ndarray:
+    """Every node argument x_k for torques of shape (N, n): shape (N, K)."""
+    n = program.radii_m.size
+    state = np.empty((n + 2 * len(program.node_rows), tau.shape[0]))
+    np.divide(np.asarray(tau, dtype=float).T, program.radii_m[:, None], out=state[:n])
+    arguments = np.empty((len(program.node_rows), tau.shape[0]))
+    for k, row in enumerate(program.node_rows):
+        arguments[k] = row @ state[: n + 2 * k]
+        plus = np.maximum(arguments[k], 0.0, out=state[n + 2 * k])
+        np.subtract(plus, arguments[k], out=state[n + 2 * k + 1])
+    return arguments.T

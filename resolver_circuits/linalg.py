@@ -42,8 +42,8 @@ def rref(matrix: Sequence[Sequence[Scalar]]) -> tuple[list[list[Scalar]], list[i
     for col in range(n_cols):
         if r == len(rows):
             break
-        best = max(range(r, len(rows)), key=lambda i: abs(rows[i][col]))
-        if abs(rows[best][col]) <= tol:
+        best = max(range(r, len(rows)), key=lambda i: abs(float(rows[i][col])))
+        if abs(float(rows[best][col])) <= tol:
             continue
         rows[r], rows[best] = rows[best], rows[r]
         pivot = rows[r][col]

@@ -9,7 +9,7 @@ from resolver_circuits.linalg import Scalar
 
 
 def format_scalar(x: Scalar) -> str:
-    """``1/2`` for fractions, ``-3`` for integers, ``0.123457`` (6 significant digits) for floats."""
+    """``1/2`` for fractions, ``-3`` for integers, ``0.123457`` (6 digits) for floats."""
     if isinstance(x, Fraction):
         return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
     text = f"{x:.6g}"

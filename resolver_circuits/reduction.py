@@ -23,6 +23,7 @@ from resolver_circuits.ir import (
     TorqueInput,
     combine,
 )
+from resolver_circuits.linalg import Scalar
 from resolver_circuits.structure import Block, Structure
 from resolver_circuits.trees import Leaf, Split, Tree
 
@@ -54,7 +55,8 @@ def tally_of(terms: tuple[Term, ...], scales: dict[int, float]) -> Tally:
     (``scales``: max |c| per node), since the circuit is free to choose each argument's scale.
     """
     sizes = [
-        abs(float(t.coefficient)) * (scales[t.signal.node] if isinstance(t.signal, Rectified) else 1.0)
+        abs(float(t.coefficient))
+        * (scales[t.signal.node] if isinstance(t.signal, Rectified) else 1.0)
         for t in terms
     ]
     return Tally(spread=max(sizes) / min(sizes) if sizes else 1.0)
@@ -119,7 +121,7 @@ class Reducer:
     ) -> tuple[Node, Equation]:
         s_first = self._finder.share(equation, tree.first.tendons)
         low, high = (tree.first, tree.second) if s_first < 0 else (tree.second, tree.first)
-        s = abs(s_first)
+        s: Scalar = -s_first if s_first < 0 else s_first
         terms = [Term(c, TorqueInput(j)) for j, c in enumerate(equation.rows) if c != 0]
         for i, weight in enumerate(equation.weights):
             if weight != 0 and i in shares:

@@ -22,7 +22,10 @@ def _torque_inputs(structure: Structure, tau: Any) -> tuple[np.ndarray, bool]:
     single = array.ndim == 1
     array = np.atleast_2d(array)
     if array.ndim != 2 or array.shape[1] != structure.n_joints:
-        raise InputError(f"tau has shape {np.shape(tau)}; expected ({structure.n_joints},) or (N, {structure.n_joints})")
+        raise InputError(
+            f"tau has shape {np.shape(tau)}; "
+            f"expected ({structure.n_joints},) or (N, {structure.n_joints})"
+        )
     if not np.all(np.isfinite(array)):
         raise InputError("tau contains NaN or infinite values; joint torques must be finite")
     return array / structure.radii_array(), single

@@ -33,7 +33,9 @@ def canonical_arguments(resolver: Resolver) -> list[Canonical]:
         form: Canonical = {}
         for term in node.argument:
             _add_canonical(form, term, forms)
-        forms.append({k: v for k, v in sorted(form.items(), key=_atom_order) if abs(float(v)) > 1e-13})
+        forms.append(
+            {k: v for k, v in sorted(form.items(), key=_atom_order) if abs(float(v)) > 1e-13}
+        )
     return forms
 
 
@@ -84,10 +86,16 @@ LATEX = Style(
     torque=lambda j: rf"\tau_{{{j}}}/r_{{{j}}}",
     node=lambda k: f"x_{{{k + 1}}}",
     absolute=lambda x: rf"\left|{x}\right|",
-    group=lambda x: x if x.startswith("x_{") and x.endswith("}") and " " not in x else rf"\left({x}\right)",
+    group=lambda x: (
+        x if x.startswith("x_{") and x.endswith("}") and " " not in x else rf"\left({x}\right)"
+    ),
     rect=lambda p, x: rf"O^{{{p.value}}}\!\left({x}\right)",
     delta=r"\delta",
-    fraction=lambda p, q, atom: atom if q == 1 and p == 1 else (rf"\tfrac{{{p}}}{{{q}}}\," + atom if q != 1 else f"{p}\\," + atom),
+    fraction=lambda p, q, atom: (
+        atom
+        if q == 1 and p == 1
+        else (rf"\tfrac{{{p}}}{{{q}}}\," + atom if q != 1 else f"{p}\\," + atom)
+    ),
     times=r"\,",
 )
 
@@ -101,13 +109,19 @@ def format_sum(items: Sequence[tuple[Scalar, str]], style: Style) -> str:
         if isinstance(magnitude, Fraction):
             text = style.fraction(magnitude.numerator, magnitude.denominator, atom)
         else:
-            text = atom if abs(magnitude - 1.0) < 1e-12 else f"{format_scalar(magnitude)}{style.times}{atom}"
+            text = (
+                atom
+                if abs(magnitude - 1.0) < 1e-12
+                else f"{format_scalar(magnitude)}{style.times}{atom}"
+            )
         sign = "-" if negative else "+"
         parts.append(f"{sign} {text}" if parts else ("-" + text if negative else text))
     return " ".join(parts) if parts else "0"
 
 
-def _argument_items(node: Node, resolver: Resolver, style: Style, names: list[str]) -> list[tuple[Scalar, str]]:
+def _argument_items(
+    node: Node, resolver: Resolver, style: Style, names: list[str]
+) -> list[tuple[Scalar, str]]:
     """The node's argument as the circuit computes it, with O+/O- pairs folded into |x| or x."""
     joints = resolver.structure.joints
     torques: list[tuple[Scalar, str]] = []
@@ -125,7 +139,11 @@ def _argument_items(node: Node, resolver: Resolver, style: Style, names: list[st
         elif plus == -minus:
             items.append((plus, style.group(names[k])))
         else:
-            items += [(c, style.rect(p, names[k])) for p, c in ((Polarity.PLUS, plus), (Polarity.MINUS, minus)) if c]
+            items += [
+                (c, style.rect(p, names[k]))
+                for p, c in ((Polarity.PLUS, plus), (Polarity.MINUS, minus))
+                if c
+            ]
     # Positive terms first within each group, as the paper writes tau2/r2 - tau3/r3.
     return sorted(torques, key=lambda i: i[0] < 0) + sorted(items, key=lambda i: i[0] < 0)
 
@@ -139,31 +157,48 @@ def _node_names(resolver: Resolver, style: Style, inline: bool) -> list[str]:
     return names
 
 
-def _output_items(resolver: Resolver, terms: tuple[Term, ...], style: Style, names: list[str]) -> list[tuple[Scalar, str]]:
+def _output_items(
+    resolver: Resolver, terms: tuple[Term, ...], style: Style, names: list[str]
+) -> list[tuple[Scalar, str]]:
     items = []
     for term in terms:
         if isinstance(term.signal, Rectified):
-            items.append((term.coefficient, style.rect(term.signal.polarity, names[term.signal.node])))
+            items.append(
+                (term.coefficient, style.rect(term.signal.polarity, names[term.signal.node]))
+            )
         elif isinstance(term.signal, BiasInput):
             items.append((term.coefficient, style.delta))
     return items
 
 
-def equation_lines(resolver: Resolver, style: Style, inline: bool) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+def equation_lines(
+    resolver: Resolver, style: Style, inline: bool
+) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
     """(name, expression) pairs for node arguments (empty when inline) and tendon forces."""
     names = _node_names(resolver, style, inline)
-    nodes = [] if inline else [
-        (names[n.index], format_sum(_argument_items(n, resolver, style, names), style)) for n in resolver.nodes
-    ]
+    nodes = (
+        []
+        if inline
+        else [
+            (names[n.index], format_sum(_argument_items(n, resolver, style, names), style))
+            for n in resolver.nodes
+        ]
+    )
     tendons = resolver.structure.tendons
-    outputs = [(tendons[o.tendon], format_sum(_output_items(resolver, o.terms, style, names), style)) for o in resolver.outputs]
+    outputs = [
+        (tendons[o.tendon], format_sum(_output_items(resolver, o.terms, style, names), style))
+        for o in resolver.outputs
+    ]
     return nodes, outputs
 
 
 def render(resolver: Resolver, fmt: str, inline: bool = False) -> str:
     """Render in ``text``, ``markdown``, ``latex`` or ``json``."""
     renderers: dict[str, Callable[[Resolver, bool], str]] = {
-        "text": _text, "markdown": _markdown, "latex": _latex, "json": lambda r, _: to_json(r),
+        "text": _text,
+        "markdown": _markdown,
+        "latex": _latex,
+        "json": lambda r, _: to_json(r),
     }
     if fmt not in renderers:
         raise ValueError(f"format {fmt!r} is unknown; use one of {', '.join(renderers)}")
@@ -187,12 +222,20 @@ def _text(resolver: Resolver, inline: bool) -> str:
 def _markdown(resolver: Resolver, inline: bool) -> str:
     nodes, outputs = equation_lines(resolver, LATEX, inline)
     s, c = resolver.structure, resolver.cost
-    lines = [f"### {s.name}", "", f"Tree `{resolver.tree_text}`; pretension direction h = "
-             f"[{', '.join(format_scalar(x) for x in s.h)}].", ""]
+    lines = [
+        f"### {s.name}",
+        "",
+        f"Tree `{resolver.tree_text}`; pretension direction h = "
+        f"[{', '.join(format_scalar(x) for x in s.h)}].",
+        "",
+    ]
     lines += [f"- ${name} = {expr}$" for name, expr in nodes]
     lines += [f"- $f_{{{name}}} = {expr}$" for name, expr in outputs]
-    lines += ["", f"Cost: {c.torque_terms} torque terms, depth {c.depth}, {c.resistors} weighted terms, "
-              f"gain spread {format_scalar(c.gain_spread)}."]
+    lines += [
+        "",
+        f"Cost: {c.torque_terms} torque terms, tree depth {c.depth}, {c.resistors} weighted terms, "
+        f"gain spread {format_scalar(c.gain_spread)}.",
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -220,18 +263,26 @@ def to_json(resolver: Resolver) -> str:
     nodes = []
     expressions = equation_lines(resolver, TEXT, False)[0]
     for node in resolver.nodes:
-        nodes.append({
-            "node": node.index + 1,
-            "low": [s.tendons[j] for j in node.low],
-            "high": [s.tendons[j] for j in node.high],
-            "equation": {
-                "weights": {s.tendons[j]: to_json_number(w) for j, w in enumerate(node.weights) if w != 0},
-                "rows": {s.joints[i]: to_json_number(c) for i, c in enumerate(node.rows) if c != 0},
-            },
-            "gain": to_json_number(node.gain),
-            "argument": [_term_json(t, resolver) for t in node.argument],
-            "expression": expressions[node.index][1],
-        })
+        nodes.append(
+            {
+                "node": node.index + 1,
+                "low": [s.tendons[j] for j in node.low],
+                "high": [s.tendons[j] for j in node.high],
+                "equation": {
+                    "weights": {
+                        s.tendons[j]: to_json_number(w)
+                        for j, w in enumerate(node.weights)
+                        if w != 0
+                    },
+                    "rows": {
+                        s.joints[i]: to_json_number(c) for i, c in enumerate(node.rows) if c != 0
+                    },
+                },
+                "gain": to_json_number(node.gain),
+                "argument": [_term_json(t, resolver) for t in node.argument],
+                "expression": expressions[node.index][1],
+            }
+        )
     document = {
         "name": s.name,
         "joints": list(s.joints),
@@ -245,6 +296,9 @@ def to_json(resolver: Resolver) -> str:
             "gain_spread": float(f"{resolver.cost.gain_spread:.12g}"),
         },
         "nodes": nodes,
-        "outputs": {s.tendons[o.tendon]: [_term_json(t, resolver) for t in o.terms] for o in resolver.outputs},
+        "outputs": {
+            s.tendons[o.tendon]: [_term_json(t, resolver) for t in o.terms]
+            for o in resolver.outputs
+        },
     }
     return json.dumps(document, indent=2) + "\n"

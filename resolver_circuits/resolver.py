@@ -92,7 +92,11 @@ def derive(structure: Structure, tree: TreeChoice = None) -> Resolver:
         SpecError: the forced tree does not cover the structure's blocks.
     """
     chosen = _forced_trees(structure, tree) if tree is not None else None
-    trees, nodes, outputs, costs, compared = [], [], [], [], 0
+    trees: list[Tree] = []
+    nodes: list[Node] = []
+    outputs: list[Output] = []
+    costs: list[Cost] = []
+    compared = 0
     offset = 0
     for k, block in enumerate(structure.blocks):
         if chosen is None:
@@ -114,6 +118,8 @@ def derive(structure: Structure, tree: TreeChoice = None) -> Resolver:
 def _forced_trees(structure: Structure, tree: TreeChoice) -> list[Tree]:
     if isinstance(tree, str):
         items: Sequence[str | Tree] = [t for t in tree.split(";") if t.strip()]
+        if not items:
+            raise SpecError("tree is empty; write nested pairs like ((1,2),(3,4))")
     elif isinstance(tree, Sequence):
         items = tree
     else:
@@ -126,7 +132,9 @@ def _forced_trees(structure: Structure, tree: TreeChoice) -> list[Tree]:
             raise SpecError(f"tree must cover tendons {_names(structure, block)} exactly once")
         by_block.append(match[0])
     if len(parsed) != len(structure.blocks):
-        raise SpecError(f"got {len(parsed)} trees for {len(structure.blocks)} blocks of the structure")
+        raise SpecError(
+            f"got {len(parsed)} trees for {len(structure.blocks)} blocks of the structure"
+        )
     return by_block
 
 
@@ -142,5 +150,3 @@ def _total(costs: list[Cost]) -> Cost:
         gain_spread=max(c.gain_spread for c in costs),
         row_order=sum(c.row_order for c in costs),
     )
-
-

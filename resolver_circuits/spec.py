@@ -20,7 +20,12 @@ from resolver_circuits.structure import Structure
 
 REQUIRED = ("name", "structure", "radii", "max_torque")
 OPTIONAL = ("joints", "tendons", "motors", "circuit")
-MOTOR_KEYS = ("spool_radius_m", "gear_ratio", "rotor_inertia_kg_m2", "viscous_friction_nm_s_per_rad")
+MOTOR_KEYS = (
+    "spool_radius_m",
+    "gear_ratio",
+    "rotor_inertia_kg_m2",
+    "viscous_friction_nm_s_per_rad",
+)
 BUILTINS = ("one-dof", "pseudo-triangular", "stanford-jpl", "fully-coupled")
 
 
@@ -100,14 +105,21 @@ def parse_spec(text: str, source: str = "spec") -> Spec:
     _check_keys(table, REQUIRED, OPTIONAL, source)
     name = table["name"]
     if not isinstance(name, str):
-        raise SpecError(f"{source}: name must be a string like \"fully-coupled\"")
+        raise SpecError(f'{source}: name must be a string like "fully-coupled"')
     try:
+        radii = table["radii"]
+        if isinstance(radii, int | float) and not isinstance(radii, bool):
+            radii = [radii] * (
+                len(table["structure"]) if isinstance(table["structure"], list) else 1
+            )
         structure = Structure(
-            table["structure"], table["radii"], table.get("joints"), table.get("tendons"), name
+            table["structure"], radii, table.get("joints"), table.get("tendons"), name
         )
     except SpecError as error:
-        raise SpecError(f"{source}: {error}") from None
-    max_torque = _positive_list(table["max_torque"], structure.n_joints, "max_torque", "N*m per joint row", source)
+        raise type(error)(f"{source}: {error}") from None
+    max_torque = _positive_list(
+        table["max_torque"], structure.n_joints, "max_torque", "N*m per joint row", source
+    )
     motors = _motors(table.get("motors"), structure.n_tendons, source)
     circuit = table.get("circuit", {})
     if not isinstance(circuit, dict):
@@ -119,27 +131,37 @@ def parse_spec(text: str, source: str = "spec") -> Spec:
     return Spec(structure, max_torque, motors, options, source)
 
 
-def _check_keys(table: Mapping[str, Any], required: Sequence[str], optional: Sequence[str], where: str) -> None:
+def _check_keys(
+    table: Mapping[str, Any], required: Sequence[str], optional: Sequence[str], where: str
+) -> None:
     known = (*required, *optional)
     for key in table:
         if key not in known:
             close = difflib.get_close_matches(key, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else f"; known keys: {', '.join(known)}"
+            hint = (
+                f" (did you mean {close[0]!r}?)" if close else f"; known keys: {', '.join(known)}"
+            )
             raise SpecError(f"{where}: unknown key {key!r}{hint}")
     for key in required:
         if key not in table:
-            raise SpecError(f"{where}: missing key {key!r}")
+            raise SpecError(f"{where}: missing key {key!r}; a spec needs {', '.join(required)}")
 
 
-def _positive_list(value: Any, count: int, field_name: str, unit: str, where: str) -> tuple[float, ...]:
+def _positive_list(
+    value: Any, count: int, field_name: str, unit: str, where: str
+) -> tuple[float, ...]:
     if isinstance(value, int | float) and not isinstance(value, bool):
         value = [value] * count
     if not isinstance(value, list) or len(value) != count:
-        raise SpecError(f"{where}: {field_name} must be a list of {count} values ({unit}) or one value for all")
+        raise SpecError(
+            f"{where}: {field_name} must be a list of {count} values ({unit}) or one value for all"
+        )
     out = []
     for i, x in enumerate(value):
         if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x) or x <= 0:
-            raise SpecError(f"{where}: {field_name}[{i}] is {x!r}; expected a positive finite number ({unit})")
+            raise SpecError(
+                f"{where}: {field_name}[{i}] is {x!r}; expected a positive finite number ({unit})"
+            )
         out.append(float(x))
     return tuple(out)
 
@@ -150,5 +172,8 @@ def _motors(table: Any, count: int, where: str) -> Motors | None:
     if not isinstance(table, dict):
         raise SpecError(f"{where}: [motors] must be a table with keys {', '.join(MOTOR_KEYS)}")
     _check_keys(table, MOTOR_KEYS, (), f"{where} [motors]")
-    values = {key: _positive_list(table[key], count, f"motors.{key}", "per tendon", where) for key in MOTOR_KEYS}
+    values = {
+        key: _positive_list(table[key], count, f"motors.{key}", "per tendon", where)
+        for key in MOTOR_KEYS
+    }
     return Motors(**values)

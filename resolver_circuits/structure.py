@@ -76,7 +76,9 @@ class Structure:
         setter(self, "joints", _read_names(joints, n, "joint", "q"))
         setter(self, "tendons", _read_names(tendons, m, "tendon", "f"))
         if not STRUCTURE_NAME_PATTERN.match(name):
-            raise StructureError(f"name {name!r} is not file-safe: use lowercase letters, digits, '_' and '-'")
+            raise StructureError(
+                f"name {name!r} is not file-safe: use lowercase letters, digits, '_' and '-'"
+            )
         setter(self, "name", name)
         blocks = _find_blocks(self)
         setter(self, "blocks", blocks)
@@ -114,7 +116,7 @@ def _read_number(value: object, where: str) -> Scalar:
         return Fraction(int(value))
     if isinstance(value, Fraction):
         return value
-    real = float(value)  # type: ignore[arg-type]
+    real = float(value)
     if not math.isfinite(real):
         raise StructureError(f"{where} is {real}; every entry must be finite")
     short = Fraction(real).limit_denominator(_MAX_DENOMINATOR)
@@ -124,16 +126,22 @@ def _read_number(value: object, where: str) -> Scalar:
 def _read_matrix(matrix: Sequence[Sequence[object]]) -> Matrix:
     if isinstance(matrix, str | bytes) or not isinstance(matrix, Sequence | np.ndarray):
         raise StructureError("structure must be a list of joint rows, e.g. [[-1, 1]] for one joint")
-    rows = [list(r) if isinstance(r, Sequence | np.ndarray) and not isinstance(r, str) else r for r in matrix]
+    rows = [
+        list(r) if isinstance(r, Sequence | np.ndarray) and not isinstance(r, str) else r
+        for r in matrix
+    ]
     if not rows or any(not isinstance(r, list) or not r for r in rows):
-        raise StructureError("structure must be a non-empty list of non-empty joint rows (lists of numbers)")
+        raise StructureError(
+            "structure must be a non-empty list of non-empty joint rows (lists of numbers)"
+        )
     n = len(rows)
     if n > MAX_JOINTS:
         raise StructureError(f"structure has {n} joint rows; at most {MAX_JOINTS} are supported")
-    widths = {len(r) for r in rows}  # type: ignore[arg-type]
+    widths = {len(r) for r in rows}
     if len(widths) != 1:
         raise StructureError(
-            f"structure rows have {sorted(widths)} entries; every joint row needs one entry per tendon"
+            f"structure rows have {sorted(widths)} entries; "
+            "every joint row needs one entry per tendon"
         )
     m = widths.pop()
     if m < n + 1:
@@ -141,7 +149,7 @@ def _read_matrix(matrix: Sequence[Sequence[object]]) -> Matrix:
             f"structure is {n} x {m}; {n} joints need {n + 1} tendon columns (n x (n+1))"
         )
     values = [
-        [_read_number(x, f"structure[{i}][{j}]") for j, x in enumerate(r)]  # type: ignore[arg-type]
+        [_read_number(x, f"structure[{i}][{j}]") for j, x in enumerate(r)]
         for i, r in enumerate(rows)
     ]
     if not is_exact(values):
@@ -153,12 +161,16 @@ def _read_radii(radii: Sequence[object] | None, n: int) -> tuple[float, ...]:
     if radii is None:
         return (1.0,) * n
     if isinstance(radii, str) or not isinstance(radii, Sequence | np.ndarray) or len(radii) != n:
-        raise StructureError(f"radii must be a list of {n} pulley radii in metres, one per joint row")
+        raise StructureError(
+            f"radii must be a list of {n} pulley radii in metres, one per joint row"
+        )
     out = []
     for i, r in enumerate(radii):
         value = float(_read_number(r, f"radii[{i}]"))
         if value <= 0:
-            raise StructureError(f"radii[{i}] is {value}; a pulley radius must be positive (metres)")
+            raise StructureError(
+                f"radii[{i}] is {value}; a pulley radius must be positive (metres)"
+            )
         out.append(value)
     return tuple(out)
 
@@ -167,15 +179,21 @@ def _read_names(names: Sequence[str] | None, count: int, kind: str, prefix: str)
     if names is None:
         return tuple(f"{prefix}{i + 1}" for i in range(count))
     if isinstance(names, str) or len(names) != count:
-        raise StructureError(f"{kind}s must list {count} names, one per {kind} {'row' if kind == 'joint' else 'column'}")
+        raise StructureError(
+            f"{kind}s must list {count} names, "
+            f"one per {kind} {'row' if kind == 'joint' else 'column'}"
+        )
     for name in names:
         if not isinstance(name, str) or not NAME_PATTERN.match(name):
             raise StructureError(
                 f"{kind} name {name!r} is invalid: use a letter then letters, digits or '_'"
             )
-    duplicates = sorted({x for x in names if list(names).count(x) > 1})
+    folded = [x.lower() for x in names]  # SPICE names are case-insensitive
+    duplicates = sorted({x for x in names if folded.count(x.lower()) > 1})
     if duplicates:
-        raise StructureError(f"{kind} name {duplicates[0]!r} is used twice; {kind} names must be unique")
+        raise StructureError(
+            f"{kind} name {duplicates[0]!r} is used twice (names are compared ignoring case, as SPICE does); {kind} names must be unique"
+        )
     return tuple(names)
 
 
@@ -184,10 +202,15 @@ def _find_blocks(s: Structure) -> tuple[Block, ...]:
     n, m = s.n_joints, s.n_tendons
     for j in range(m):
         if all(s.matrix[i][j] == 0 for i in range(n)):
-            raise StructureError(f"tendon {s.tendons[j]} crosses no joint (its column is all zeros): route it or remove it")
+            raise StructureError(
+                f"tendon {s.tendons[j]} crosses no joint (its column is all zeros): "
+                "route it or remove it"
+            )
     for i in range(n):
         if all(x == 0 for x in s.matrix[i]):
-            raise StructureError(f"joint {s.joints[i]} is driven by no tendon (its row is all zeros)")
+            raise StructureError(
+                f"joint {s.joints[i]} is driven by no tendon (its row is all zeros)"
+            )
     unseen, blocks = set(range(n)), []
     while unseen:
         joints, tendons, frontier = set(), set(), [min(unseen)]
@@ -257,7 +280,7 @@ def _pretension_vector(s: Structure, blocks: tuple[Block, ...]) -> Vector:
     for block in blocks:
         sub = tuple(tuple(s.matrix[i][j] for j in block.tendons) for i in block.joints)
         (vec,) = null_space(sub)
-        peak = max(vec, key=lambda x: abs(x))
+        peak = max(vec, key=lambda x: abs(float(x)))
         vec = tuple(x / peak for x in vec)
         scale = 1e-9 if not s.exact else 0.0
         bad = [j for j, x in zip(block.tendons, vec, strict=True) if x <= scale]

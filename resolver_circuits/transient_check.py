@@ -82,21 +82,21 @@ def circuit_for(spec: Spec, model: str) -> NetlistBundle:
     """The circuit ``simulate`` checks when no netlist file is given.
 
     ``behavioral`` is the ideal B-source reference (:mod:`resolver_circuits.behavioral`); the
-    op-amp models (``ideal``, ``tl07x``, ``opa2277``) need the build pipeline (``resolver-circuits
-    build``), which is the hook to connect here once it exists.
+    op-amp models (``ideal``, ``tl07x``, ``opa2277``) are the op-amp circuit ``build`` writes.
 
     Raises:
-        CircuitError: unknown model, or the build pipeline is not available.
+        CircuitError: unknown model, or the circuit cannot be built.
     """
     if model == "behavioral":
         return behavioral_circuit(derive(spec.structure), spec.max_torque_nm, spec.motors)
     if model not in MODELS:
         raise CircuitError(f"unknown circuit model {model!r}; expected one of {', '.join(MODELS)}")
-    raise CircuitError(
-        f"the op-amp netlist generator is not available yet for model {model!r}; build the "
-        "netlist with 'resolver-circuits build' and pass --netlist CIR --interface JSON, or use "
-        "--model behavioral"
-    )
+    from dataclasses import replace
+
+    from resolver_circuits.build import build
+
+    result = build(spec, options=replace(spec.circuit, opamp=model))
+    return NetlistBundle(result.netlist(), result.interface())
 
 
 def _volts_per_unit(interface: Mapping[str, Any], group: str, pin: str) -> float:
@@ -152,7 +152,11 @@ def _input_voltages(
 
 def _output_error(pin: str, entry: Any, circuit: FloatArray, expected: FloatArray) -> OutputError:
     vpu = float(entry["volts_per_unit"])
-    full_scale = abs(vpu * float(entry["max"])) if "max" in entry else float(np.abs(expected).max())
+    full_scale = (
+        abs(vpu * float(entry["full_scale"]))
+        if "full_scale" in entry
+        else float(np.abs(expected).max())
+    )
     if not full_scale > 0:
         raise CircuitError(f"output {pin!r} has no full scale (zero over the run and no 'max')")
     error = 100.0 * np.abs(circuit - expected) / full_scale

@@ -10,7 +10,7 @@ import pytest
 
 from resolver_circuits import Structure, derive
 from resolver_circuits.behavioral import FULL_SCALE_V, behavioral_circuit
-from resolver_circuits.errors import CircuitError
+from resolver_circuits.errors import CircuitError, StructureError
 from resolver_circuits.spec import BUILTINS, builtin
 from resolver_circuits.spice.runner import NgspiceSession, operating_points
 from resolver_circuits.spice.testbench import Interface
@@ -57,14 +57,14 @@ def test_outputs_stay_within_full_scale_on_the_torque_box(name: str) -> None:
     resolver = derive(spec.structure)
     circuit = behavioral_circuit(resolver, spec.max_torque_nm, spec.motors)
     iface = circuit.interface
-    bias = iface["inputs"]["delta"]["max"]
+    bias = iface["inputs"]["delta"]["full_scale"]
     box = np.array(spec.max_torque_nm)
     corners = np.array(list(itertools.product((-1.0, 1.0), repeat=len(box)))) * box
     forces = resolver.tensions(corners, bias)
     for i, tendon in enumerate(spec.structure.tendons):
         entry = iface["outputs"][f"f_{tendon}"]
         assert np.abs(entry["volts_per_unit"] * forces[:, i]).max() <= FULL_SCALE_V
-        assert np.abs(forces[:, i]).max() <= entry["max"] * (1 + 1e-12)
+        assert np.abs(forces[:, i]).max() <= entry["full_scale"] * (1 + 1e-12)
     for k, joint in enumerate(spec.structure.joints):
         assert iface["inputs"][f"tau_{joint}"]["volts_per_unit"] * box[k] == pytest.approx(10.0)
 
@@ -85,9 +85,8 @@ def test_interface_follows_the_contract_and_is_deterministic() -> None:
 
 
 def test_pin_names_that_clash_without_case_are_rejected() -> None:
-    structure = Structure([[-1, 1]], [0.01], ["q1"], ["fa", "FA"], "clash")
-    with pytest.raises(CircuitError, match="ignores case"):
-        behavioral_circuit(derive(structure), [0.05])
+    with pytest.raises(StructureError, match="ignoring case"):
+        Structure([[-1, 1]], [0.01], ["q1"], ["fa", "FA"], "clash")
 
 
 @pytest.mark.parametrize("box", [[0.05], [0.05, 0.05, -1.0, 0.05], [0.05, 0.0, 0.05]])

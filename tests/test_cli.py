@@ -254,7 +254,7 @@ def test_unreadable_spec(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
         ("((1,2),(3,5))", "'5' is not a tendon; use 1..4 or names f1, f2, f3, f4"),
         ("((1,2),3)", "tree must cover tendons f1, f2, f3, f4 exactly once"),
         ("((1,2),(3,4))!", "unexpected character"),
-        ("", "tree must cover tendons"),
+        ("", "tree is empty"),
         ("((1,2),", "ends early"),
         ("((f1,f2),(f3,g4))", "'g4' is not a tendon"),
     ],

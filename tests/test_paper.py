@@ -121,13 +121,19 @@ def test_equations_match_the_paper_term_for_term(name: str) -> None:
             for label, form in paper_arguments.items()
             if set(form) == set(derived) and label not in names.values()
         ]
-        matches = [(label, f) for label, f in matches if f > 0 and all(derived[key] == f * v for key, v in paper_arguments[label].items())]
+        matches = [
+            (label, f)
+            for label, f in matches
+            if f > 0 and all(derived[key] == f * v for key, v in paper_arguments[label].items())
+        ]
         assert len(matches) == 1, f"node {k} argument {derived} is none of the paper's"
         names[f"n{k}"], factors[matches[0][0]] = matches[0]
     assert set(names.values()) == set(paper_arguments)
     for tendon, paper in paper_outputs.items():
         derived = _rename(outputs[tendon], names)
-        rescaled = {key: v * factors[key[3:-1]] if key.startswith("O") else v for key, v in derived.items()}
+        rescaled = {
+            key: v * factors[key[3:-1]] if key.startswith("O") else v for key, v in derived.items()
+        }
         assert rescaled == paper, f"{tendon}: {rescaled} != {paper}"
 
 
@@ -142,35 +148,44 @@ def _om(x: np.ndarray) -> np.ndarray:
 def _eq34(t: np.ndarray, delta: float) -> np.ndarray:
     t3, t2, t1 = t.T
     b = t1 + np.abs(t2 - t3) / 2 - np.abs(t3 + t2) / 2
-    return np.stack([
-        _op(t2 - t3) / 2 + _om(b) / 2 + delta,
-        _om(t3 + t2) / 2 + _op(b) / 2 + delta,
-        _om(t2 - t3) / 2 + _om(b) / 2 + delta,
-        _op(t3 + t2) / 2 + _op(b) / 2 + delta,
-    ], axis=1)
+    return np.stack(
+        [
+            _op(t2 - t3) / 2 + _om(b) / 2 + delta,
+            _om(t3 + t2) / 2 + _op(b) / 2 + delta,
+            _om(t2 - t3) / 2 + _om(b) / 2 + delta,
+            _op(t3 + t2) / 2 + _op(b) / 2 + delta,
+        ],
+        axis=1,
+    )
 
 
 def _eq27(t: np.ndarray, delta: float) -> np.ndarray:
     t3, t2, t1 = t.T
     b = t1 + np.abs(t3) - np.abs(t2 - t3)
-    return np.stack([
-        _om(t3) + _om(b) / 2 + delta,
-        _op(t3) + _om(b) / 2 + delta,
-        _om(t2 - t3) + _op(b) / 2 + delta,
-        _op(t2 - t3) + _op(b) / 2 + delta,
-    ], axis=1)
+    return np.stack(
+        [
+            _om(t3) + _om(b) / 2 + delta,
+            _op(t3) + _om(b) / 2 + delta,
+            _om(t2 - t3) + _op(b) / 2 + delta,
+            _op(t2 - t3) + _op(b) / 2 + delta,
+        ],
+        axis=1,
+    )
 
 
 def _eq20(t: np.ndarray, delta: float) -> np.ndarray:
     t3, t2, t1 = t.T
     b = t2 + np.abs(t3)
     c = t1 + np.abs(b) + np.abs(t3)
-    return np.stack([
-        _om(t3) + _om(b) / 2 + _om(c) / 4 + delta / 4,
-        _op(t3) + _om(b) / 2 + _om(c) / 4 + delta / 4,
-        _op(b) + _om(c) / 2 + delta / 2,
-        _op(c) + delta,
-    ], axis=1)
+    return np.stack(
+        [
+            _om(t3) + _om(b) / 2 + _om(c) / 4 + delta / 4,
+            _op(t3) + _om(b) / 2 + _om(c) / 4 + delta / 4,
+            _op(b) + _om(c) / 2 + delta / 2,
+            _op(c) + delta,
+        ],
+        axis=1,
+    )
 
 
 def _eq12(t: np.ndarray, delta: float) -> np.ndarray:
@@ -178,7 +193,10 @@ def _eq12(t: np.ndarray, delta: float) -> np.ndarray:
 
 
 CLOSED_FORMS: dict[str, Callable[[np.ndarray, float], np.ndarray]] = {
-    "one-dof": _eq12, "pseudo-triangular": _eq20, "stanford-jpl": _eq27, "fully-coupled": _eq34,
+    "one-dof": _eq12,
+    "pseudo-triangular": _eq20,
+    "stanford-jpl": _eq27,
+    "fully-coupled": _eq34,
 }
 
 
@@ -188,4 +206,6 @@ def test_tensions_equal_the_closed_forms(name: str, delta: float) -> None:
     structure = PAPER[name]
     tau = np.random.default_rng(1).uniform(-0.05, 0.05, (2000, structure.n_joints))
     expected = CLOSED_FORMS[name](tau / structure.radii_array(), delta)
-    np.testing.assert_allclose(derive(structure).tensions(tau, bias=delta), expected, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        derive(structure).tensions(tau, bias=delta), expected, rtol=1e-12, atol=1e-12
+    )

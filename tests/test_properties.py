@@ -24,7 +24,9 @@ def _torques(structure: Structure, seed: int, count: int) -> np.ndarray:
 
 @SETTINGS
 @given(controllable_structures(), st.integers(0, 2**31), st.floats(0.0, 3.0))
-def test_resolver_equals_pseudo_inverse_and_lp(structure: Structure, seed: int, bias: float) -> None:
+def test_resolver_equals_pseudo_inverse_and_lp(
+    structure: Structure, seed: int, bias: float
+) -> None:
     resolver = derive(structure)
     tau = _torques(structure, seed, 200)
     forces = resolver.tensions(tau, bias=bias)
@@ -63,7 +65,9 @@ def test_every_tree_gives_the_same_function(structure: Structure, seed: int) -> 
     expected = minimal_tensions(structure, tau)
     for tree in list(all_trees(range(structure.n_tendons)))[:20]:
         got = derive(structure, tree=tree).tensions(tau)
-        np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * (1 + np.abs(expected).max()))
+        np.testing.assert_allclose(
+            got, expected, rtol=1e-9, atol=1e-9 * (1 + np.abs(expected).max())
+        )
 
 
 @settings(max_examples=20, deadline=None)
@@ -73,13 +77,21 @@ def test_scalar_and_batch_paths_agree(structure: Structure, seed: int) -> None:
     tau = _torques(structure, seed, 10)
     batch = resolver.tensions(tau, bias=0.5)
     for row, expected in zip(tau, batch, strict=True):
-        np.testing.assert_allclose(resolver.tensions(row, bias=0.5), expected, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            resolver.tensions(row, bias=0.5), expected, rtol=1e-12, atol=1e-12
+        )
 
 
 def test_block_diagonal_structure_resolves_block_by_block() -> None:
-    structure = Structure([[-1, 1, 0, 0, 0, 0], [0, 0, -1, 1, 0, 0], [0, 0, 0, 0, -1, 1]], [0.01] * 3)
+    structure = Structure(
+        [[-1, 1, 0, 0, 0, 0], [0, 0, -1, 1, 0, 0], [0, 0, 0, 0, -1, 1]], [0.01] * 3
+    )
     resolver = derive(structure)
     assert len(resolver.trees) == 3
     tau = _torques(structure, 3, 100)
-    np.testing.assert_allclose(resolver.tensions(tau, 0.2), minimal_tensions(structure, tau, 0.2), atol=1e-12)
-    np.testing.assert_allclose(resolver.tensions(tau, 0.2), lp_tensions(structure, tau, 0.2), atol=1e-9)
+    np.testing.assert_allclose(
+        resolver.tensions(tau, 0.2), minimal_tensions(structure, tau, 0.2), atol=1e-12
+    )
+    np.testing.assert_allclose(
+        resolver.tensions(tau, 0.2), lp_tensions(structure, tau, 0.2), atol=1e-9
+    )

@@ -92,7 +92,6 @@ def test_netlist_and_interface_files(tmp_path: Path) -> None:
     [
         (["--structure", "one-dof"], "has 1 joints but scenario"),
         (["--structure", "no-such-spec"], "neither a spec file nor a built-in"),
-        (["--model", "tl07x"], "resolver-circuits build"),
         (["--netlist", "x.cir"], "--interface"),
         (["--t-stop", "-1"], "--t-stop"),
     ],

@@ -83,7 +83,7 @@ def test_motors_table_broadcasts_scalars_per_tendon() -> None:
 def test_builtin_motors() -> None:
     motors = builtin("fully-coupled").motors
     assert motors is not None
-    assert motors.torque_per_newton_m() == pytest.approx((0.0005,) * 4)
+    assert motors.torque_per_newton_m() == pytest.approx((0.005,) * 4)
     assert builtin("stanford-jpl").motors is None
 
 

@@ -12,7 +12,12 @@ from tests.conftest import PAPER
 
 
 def test_example_1_null_vector_is_exact() -> None:
-    assert PAPER["pseudo-triangular"].h == (Fraction(1, 4), Fraction(1, 4), Fraction(1, 2), Fraction(1))
+    assert PAPER["pseudo-triangular"].h == (
+        Fraction(1, 4),
+        Fraction(1, 4),
+        Fraction(1, 2),
+        Fraction(1),
+    )
     assert PAPER["pseudo-triangular"].exact
 
 

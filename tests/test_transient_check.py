@@ -93,7 +93,7 @@ def test_a_gain_error_is_detected(trajectory: Trajectory, session: NgspiceSessio
     errors = {e.pin: e.max_error_pct_fs for e in check.errors}
     peak = float(np.abs(trajectory.tension_cmd_n[:, 2]).max())
     assert errors["f_f3"] == pytest.approx(
-        100 * 0.01 * peak / circuit.interface["outputs"]["f_f3"]["max"], rel=1e-3
+        100 * 0.01 * peak / circuit.interface["outputs"]["f_f3"]["full_scale"], rel=1e-3
     )
     assert errors["f_f1"] < 0.01
 
@@ -102,7 +102,7 @@ def test_full_scale_without_max_is_the_peak_of_the_run(
     trajectory: Trajectory, session: NgspiceSession
 ) -> None:
     outputs = {
-        p: {k: v for k, v in entry.items() if k != "max"}
+        p: {k: v for k, v in entry.items() if k != "full_scale"}
         for p, entry in circuit_for(SPEC, "behavioral").interface["outputs"].items()
     }
     check = run_check(trajectory, session, outputs=outputs)
@@ -122,9 +122,10 @@ def test_interface_that_does_not_fit_the_spec_is_rejected(
         check_transient(circuit.netlist, circuit.interface, SPEC, [0.0, 1e-3], np.zeros((2, 2)), 0)
 
 
-def test_op_amp_models_wait_for_the_build_pipeline() -> None:
-    with pytest.raises(CircuitError, match="resolver-circuits build"):
-        circuit_for(SPEC, "tl07x")
+def test_op_amp_models_come_from_the_build_pipeline() -> None:
+    bundle = circuit_for(SPEC, "tl07x")
+    assert "opamp_tl07x" in bundle.netlist
+    assert bundle.interface["pins"][-2:] == ["vcc", "vee"]
     with pytest.raises(CircuitError, match="unknown circuit model"):
         circuit_for(SPEC, "lm741")
 

@@ -26,10 +26,11 @@ class Bounds:
     basis: Basis
 
     def abs_max(self) -> np.ndarray:
-        return np.maximum(self.x_max, -self.x_min)
+        peaks: np.ndarray = np.maximum(self.x_max, -self.x_min)
+        return peaks
 
     def upper(self, vector: np.ndarray, bias_max: float = 0.0) -> float:
-        """An upper bound of the signal ``vector . coordinates`` over the box and 0 <= delta <= bias_max."""
+        """An upper bound of ``vector . coordinates`` over the box and 0 <= delta <= bias_max."""
         return self._range(vector, bias_max)[1]
 
     def lower(self, vector: np.ndarray, bias_max: float = 0.0) -> float:

@@ -39,7 +39,9 @@ def relative_values(junction: Junction, scaling: Scaling) -> tuple[list[float], 
     return [1.0], [1.0]
 
 
-def junction_values(junction: Junction, scaling: Scaling, options: CircuitOptions, name: str) -> JunctionValues:
+def junction_values(
+    junction: Junction, scaling: Scaling, options: CircuitOptions, name: str
+) -> JunctionValues:
     """Realise one junction's resistors (see the module docstring).
 
     Raises:
@@ -55,12 +57,16 @@ def junction_values(junction: Junction, scaling: Scaling, options: CircuitOption
             f"{options.resistor_target_ohm:.0f}..{options.resistor_max_ohm:.0f} Ohm; "
             "raise circuit.resistor_max_ohm or force a tree with a smaller gain spread (--tree)"
         )
-    rho *= best_scale(options.resistor_series, [v * rho for v in everything], options.pair_threshold)
+    rho *= best_scale(
+        options.resistor_series, [v * rho for v in everything], options.pair_threshold
+    )
     if max(everything) * rho > options.resistor_max_ohm:
         rho = options.resistor_max_ohm / max(everything)
 
     def make(value: float) -> Realised:
-        return realise(options.resistor_series, value * rho, options.pair_threshold, options.series_pairs)
+        return realise(
+            options.resistor_series, value * rho, options.pair_threshold, options.series_pairs
+        )
 
     return JunctionValues(
         tuple((s, make(v)) for (s, _), v in zip(junction.inputs, inputs, strict=True)),

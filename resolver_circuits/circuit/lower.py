@@ -21,6 +21,7 @@ from resolver_circuits.circuit.plan import (
     INVERTED_BIAS,
     INVERTED_TORQUE,
     RECT_NEG,
+    RECT_POS,
     TORQUE,
     Junction,
     Plan,
@@ -29,7 +30,7 @@ from resolver_circuits.circuit.plan import (
 )
 from resolver_circuits.circuit.scaling import Scaling, scale
 from resolver_circuits.circuit.signals import basis_of
-from resolver_circuits.circuit.values import Realised, format_ohm
+from resolver_circuits.circuit.values import TOLERANCE_PCT, Realised, format_ohm
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.render import TEXT, equation_lines
 from resolver_circuits.resolver import Resolver
@@ -41,15 +42,16 @@ DIODE_DROP_V = 0.75
 
 def source_net(resolver: Resolver, source: Source) -> str:
     """The net that carries a source signal."""
-    joints = resolver.structure.joints
+    joint = resolver.structure.joints[source.index] if "tau" in source.kind else ""
     names = {
-        TORQUE: lambda i: f"tau_{joints[i]}",
-        INVERTED_TORQUE: lambda i: f"n_inv_tau_{joints[i]}",
-        BIAS: lambda i: "delta",
-        INVERTED_BIAS: lambda i: "n_inv_delta",
-        RECT_NEG: lambda i: f"n_x{i + 1}_neg",
+        TORQUE: f"tau_{joint}",
+        INVERTED_TORQUE: f"n_inv_tau_{joint}",
+        BIAS: "delta",
+        INVERTED_BIAS: "n_inv_delta",
+        RECT_NEG: f"n_x{source.index + 1}_neg",
+        RECT_POS: f"n_x{source.index + 1}_pos",
     }
-    return names.get(source.kind, lambda i: f"n_x{i + 1}_pos")(source.index)
+    return names[source.kind]
 
 
 @dataclass
@@ -59,7 +61,9 @@ class _Parts:
     parts: list[Part] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=dict)
 
-    def add(self, prefix: str, kind: str, value: str, nets: tuple[str, ...], ohm: float, role: str) -> str:
+    def add(
+        self, prefix: str, kind: str, value: str, nets: tuple[str, ...], ohm: float, role: str
+    ) -> str:
         self.counts[prefix] = self.counts.get(prefix, 0) + 1
         designator = f"{prefix}{self.counts[prefix]}"
         self.parts.append(Part(designator, kind, value, nets, ohm, role))
@@ -100,15 +104,23 @@ def lower(resolver: Resolver, spec: Spec, options: CircuitOptions | None = None)
     pins = _pins(resolver, spec, scaling)
     links = tuple((f"f_{t}", f"xi_{t}") for t in resolver.structure.tendons) if spec.motors else ()
     summary = _summary(resolver, the_plan, stages, packaged, scaling)
-    summary["input_full_scale_v"] = options.input_full_scale_v
-    summary["signal_full_scale_v"] = options.signal_full_scale_v
+    summary.update(
+        input_full_scale_v=options.input_full_scale_v,
+        signal_full_scale_v=options.signal_full_scale_v,
+        resistor_series=options.resistor_series,
+        resistor_tolerance_pct=TOLERANCE_PCT[options.resistor_series],
+        opamp_model=options.opamp,
+        package=options.package,
+    )
     return Circuit(
         name=resolver.structure.name,
         subckt=f"resolver_{resolver.structure.name.replace('-', '_')}",
         pins=pins,
         parts=tuple(packaged),
         sections=sections,
-        stages=tuple(replace(s, section=sec.designator) for s, sec in zip(stages, sections, strict=False)),
+        stages=tuple(
+            replace(s, section=sec.designator) for s, sec in zip(stages, sections, strict=False)
+        ),
         links=links,
         opamp_model=model.name,
         opamp_part=options.opamp,
@@ -133,13 +145,26 @@ def _stage_nets(resolver: Resolver, junction: Junction) -> tuple[str, str, tuple
     return f"INV_{source_net(resolver, source)}", f"{net}_sj", (net,)
 
 
-def _stage(resolver: Resolver, junction: Junction, scaling: Scaling, options: CircuitOptions, parts: _Parts, the_plan: Plan) -> Stage:
+def _stage(
+    resolver: Resolver,
+    junction: Junction,
+    scaling: Scaling,
+    options: CircuitOptions,
+    parts: _Parts,
+    the_plan: Plan,
+) -> Stage:
     name, sj, outputs = _stage_nets(resolver, junction)
     values = junction_values(junction, scaling, options, name)
     sources = tuple(source_net(resolver, s) for s, _ in values.inputs)
-    inputs = tuple(parts.resistor(r, net, sj, f"{name} input {net}") for (_, r), net in zip(values.inputs, sources, strict=True))
+    inputs = tuple(
+        parts.resistor(r, net, sj, f"{name} input {net}")
+        for (_, r), net in zip(values.inputs, sources, strict=True)
+    )
     oa = f"n_x{junction.index + 1}_oa" if junction.role == "node" else outputs[0]
-    feedback = tuple(parts.resistor(r, sj, out, f"{name} feedback") for r, out in zip(values.feedback, outputs, strict=True))
+    feedback = tuple(
+        parts.resistor(r, sj, out, f"{name} feedback")
+        for r, out in zip(values.feedback, outputs, strict=True)
+    )
     diodes: tuple[str, ...] = ()
     if junction.role == "node":
         neg, pos = outputs
@@ -212,16 +237,24 @@ def _check_swing(stages: list[Stage], supply_v: float, headroom_v: float) -> Non
 
 def _pins(resolver: Resolver, spec: Spec, scaling: Scaling) -> tuple[Pin, ...]:
     s = resolver.structure
-    pins = [Pin(f"tau_{j}", "input", "N*m", v) for j, v in zip(s.joints, scaling.torque_v_per_nm, strict=True)]
+    pins = [
+        Pin(f"tau_{j}", "input", "N*m", v)
+        for j, v in zip(s.joints, scaling.torque_v_per_nm, strict=True)
+    ]
     pins.append(Pin("delta", "input", "N", scaling.bias_v_per_n))
     pins += [Pin(f"f_{t}", "output", "N", scaling.force_v_per_n) for t in s.tendons]
     if spec.motors:
         per_newton = spec.motors.torque_per_newton_m()
-        pins += [Pin(f"xi_{t}", "output", "N*m", scaling.force_v_per_n / k) for t, k in zip(s.tendons, per_newton, strict=True)]
+        pins += [
+            Pin(f"xi_{t}", "output", "N*m", scaling.force_v_per_n / k)
+            for t, k in zip(s.tendons, per_newton, strict=True)
+        ]
     return (*pins, Pin(VCC, "supply"), Pin(VEE, "supply"))
 
 
-def _summary(resolver: Resolver, the_plan: Plan, stages: list[Stage], parts: list[Part], scaling: Scaling) -> dict[str, Any]:
+def _summary(
+    resolver: Resolver, the_plan: Plan, stages: list[Stage], parts: list[Part], scaling: Scaling
+) -> dict[str, Any]:
     k, m = len(resolver.nodes), resolver.structure.n_tendons
     return {
         "opamps": len(stages),

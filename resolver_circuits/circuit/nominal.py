@@ -23,7 +23,8 @@ def evaluate_circuit(circuit: Circuit, pin_volts: dict[str, np.ndarray]) -> dict
     volts = dict(pin_volts)
     for stage in circuit.stages:
         current = sum(
-            volts[net] / _ohms(circuit, group) for net, group in zip(stage.sources, stage.inputs, strict=True)
+            volts[net] / _ohms(circuit, group)
+            for net, group in zip(stage.sources, stage.inputs, strict=True)
         )
         current = np.asarray(current, dtype=float)
         if stage.role == "node":
@@ -53,7 +54,13 @@ def pin_voltages(circuit: Circuit, tau: np.ndarray, bias: np.ndarray) -> dict[st
     return volts
 
 
-def nominal_error(circuit: Circuit, tensions: np.ndarray, tau: np.ndarray, bias: np.ndarray, tendons: tuple[str, ...]) -> NominalError:
+def nominal_error(
+    circuit: Circuit,
+    tensions: np.ndarray,
+    tau: np.ndarray,
+    bias: np.ndarray,
+    tendons: tuple[str, ...],
+) -> NominalError:
     """Compare the ideal-parts circuit with reference tensions (N, m) at the same inputs."""
     volts = evaluate_circuit(circuit, pin_voltages(circuit, tau, bias))
     fs_v = float(circuit.summary["signal_full_scale_v"])
@@ -62,4 +69,6 @@ def nominal_error(circuit: Circuit, tensions: np.ndarray, tau: np.ndarray, bias:
         pin = next(p for p in circuit.pins if p.name == f"f_{tendon}")
         errors.append((volts[pin.name] - pin.volts_per_unit * tensions[:, k]) / fs_v * 100.0)
     stacked = np.abs(np.array(errors))
-    return NominalError(float(stacked.max()), float(np.sqrt(np.mean(stacked**2))), int(tau.shape[0]))
+    return NominalError(
+        float(stacked.max()), float(np.sqrt(np.mean(stacked**2))), int(tau.shape[0])
+    )

@@ -50,30 +50,51 @@ class CircuitOptions:
         choices = {"opamp": OPAMP_MODELS, "resistor_series": RESISTOR_SERIES, "package": PACKAGES}
         for key, allowed in choices.items():
             if getattr(self, key) not in allowed:
-                raise SpecError(f"circuit.{key} is {getattr(self, key)!r}; choose one of {', '.join(allowed)}")
-        for key in ("supply_v", "input_full_scale_v", "signal_full_scale_v", "resistor_target_ohm", "resistor_max_ohm", "pair_threshold"):
+                raise SpecError(
+                    f"circuit.{key} is {getattr(self, key)!r}; choose one of {', '.join(allowed)}"
+                )
+        for key in (
+            "supply_v",
+            "input_full_scale_v",
+            "signal_full_scale_v",
+            "resistor_target_ohm",
+            "resistor_max_ohm",
+            "pair_threshold",
+        ):
             value = getattr(self, key)
             if not math.isfinite(value) or value <= 0:
                 raise SpecError(f"circuit.{key} is {value!r}; expected a positive number")
         if not math.isfinite(self.max_bias_n) or self.max_bias_n < 0:
-            raise SpecError(f"circuit.max_bias_n is {self.max_bias_n!r}; expected >= 0 (0 = automatic)")
+            raise SpecError(
+                f"circuit.max_bias_n is {self.max_bias_n!r}; expected >= 0 (0 = automatic)"
+            )
         if self.input_full_scale_v >= self.supply_v:
             raise SpecError(
                 f"circuit.input_full_scale_v ({self.input_full_scale_v} V) must be below the rails "
                 f"(+-{self.supply_v} V)"
             )
         if not 1e3 <= self.resistor_target_ohm < self.resistor_max_ohm <= 10e6:
-            raise SpecError("circuit resistor range must satisfy 1 kOhm <= resistor_target_ohm < resistor_max_ohm <= 10 MOhm")
+            raise SpecError(
+                "circuit resistor range must satisfy "
+                "1 kOhm <= resistor_target_ohm < resistor_max_ohm <= 10 MOhm"
+            )
 
     @classmethod
     def from_table(cls, table: Mapping[str, Any], **overrides: Any) -> CircuitOptions:
         """Validate a ``[circuit]`` table (unknown keys are errors), then apply overrides."""
         known = {f.name: f for f in fields(cls)}
         values: dict[str, Any] = {}
-        for key, value in {**table, **{k: v for k, v in overrides.items() if v is not None}}.items():
+        for key, value in {
+            **table,
+            **{k: v for k, v in overrides.items() if v is not None},
+        }.items():
             if key not in known:
                 close = difflib.get_close_matches(key, list(known), n=1)
-                hint = f" (did you mean {close[0]!r}?)" if close else f"; known keys: {', '.join(known)}"
+                hint = (
+                    f" (did you mean {close[0]!r}?)"
+                    if close
+                    else f"; known keys: {', '.join(known)}"
+                )
                 raise SpecError(f"unknown key circuit.{key}{hint}")
             values[key] = _typed(key, value, type(getattr(cls(), key)))
         return cls(**values)

@@ -19,7 +19,9 @@ PART_NUMBERS = {
 DECOUPLING = "100n"
 
 
-def allocate(stages: list[Stage], parts: list[Part], package: str, opamp: str) -> tuple[tuple[Section, ...], list[Part]]:
+def allocate(
+    stages: list[Stage], parts: list[Part], package: str, opamp: str
+) -> tuple[tuple[Section, ...], list[Part]]:
     """Sections for every stage (in stage order), tie-offs, packages and decoupling parts."""
     letters = SECTIONS[package]
     count = -(-len(stages) // len(letters))
@@ -29,14 +31,45 @@ def allocate(stages: list[Stage], parts: list[Part], package: str, opamp: str) -
         designator = f"{package_designator}{letters[slot % len(letters)]}"
         if slot < len(stages):
             stage = stages[slot]
-            sections.append(Section(designator, package_designator, GROUND, stage.junction, stage.outputs[0], stage.name))
+            sections.append(
+                Section(
+                    designator,
+                    package_designator,
+                    GROUND,
+                    stage.junction,
+                    stage.outputs[0],
+                    stage.name,
+                )
+            )
         else:
             tie = f"n_{designator.lower()}_tie"
             sections.append(Section(designator, package_designator, GROUND, tie, tie, None))
     caps: list[Part] = []
     packages: list[Part] = []
     for p in range(1, count + 1):
-        packages.append(Part(f"U{p}", "opamp", PART_NUMBERS[(opamp, package)], (VCC, VEE), 0.0, f"op-amp package {p}"))
-        caps.append(Part(f"C{2 * p - 1}", "capacitor", DECOUPLING, (VCC, GROUND), 100e-9, f"decoupling U{p} vcc"))
-        caps.append(Part(f"C{2 * p}", "capacitor", DECOUPLING, (VEE, GROUND), 100e-9, f"decoupling U{p} vee"))
+        packages.append(
+            Part(
+                f"U{p}",
+                "opamp",
+                PART_NUMBERS[(opamp, package)],
+                (VCC, VEE),
+                0.0,
+                f"op-amp package {p}",
+            )
+        )
+        caps.append(
+            Part(
+                f"C{2 * p - 1}",
+                "capacitor",
+                DECOUPLING,
+                (VCC, GROUND),
+                100e-9,
+                f"decoupling U{p} vcc",
+            )
+        )
+        caps.append(
+            Part(
+                f"C{2 * p}", "capacitor", DECOUPLING, (VEE, GROUND), 100e-9, f"decoupling U{p} vee"
+            )
+        )
     return tuple(sections), [*parts, *packages, *caps]

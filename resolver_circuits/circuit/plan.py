@@ -29,7 +29,12 @@ from resolver_circuits.resolver import Resolver
 
 #: Kinds of source a junction can take.
 TORQUE, BIAS, INVERTED_TORQUE, INVERTED_BIAS, RECT_NEG, RECT_POS = (
-    "tau", "delta", "-tau", "-delta", "rect-", "rect+",
+    "tau",
+    "delta",
+    "-tau",
+    "-delta",
+    "rect-",
+    "rect+",
 )
 
 
@@ -90,13 +95,17 @@ def source_vector(basis: Basis, source: Source, sigmas: dict[int, int]) -> np.nd
     return basis.rectified(source.index, Polarity.MINUS, sigma)
 
 
-def solve_junction(basis: Basis, target: np.ndarray, sources: list[Source], sigmas: dict[int, int]) -> tuple[tuple[Source, float], ...] | None:
+def solve_junction(
+    basis: Basis, target: np.ndarray, sources: list[Source], sigmas: dict[int, int]
+) -> tuple[tuple[Source, float], ...] | None:
     """Non-negative weights over ``sources`` summing to ``target`` exactly, or None."""
     if not sources:
         return None
     matrix = np.column_stack([source_vector(basis, s, sigmas) for s in sources])
     norms = np.max(np.abs(matrix), axis=0)
-    result = linprog(np.ones(len(sources)), A_eq=matrix / norms, b_eq=target, bounds=(0, None), method="highs")
+    result = linprog(
+        np.ones(len(sources)), A_eq=matrix / norms, b_eq=target, bounds=(0, None), method="highs"
+    )
     if result.status != 0:
         return None
     weights = result.x / norms
@@ -127,11 +136,15 @@ def plan(resolver: Resolver, basis: Basis) -> Plan:
             continue
         inverter = _best_inverter(basis, pending, sources, sigmas, n)
         if inverter is None:
-            raise CircuitError(f"no polarity plan feeds node x{pending[0] + 1}, even with inverted inputs")
+            raise CircuitError(
+                f"no polarity plan feeds node x{pending[0] + 1}, even with inverted inputs"
+            )
         inverters.append(inverter)
         sources.insert(n + len(inverters) - 1, inverter)
     outputs = _plan_outputs(resolver, basis, sources, sigmas, inverters)
-    inverter_junctions = [Junction("inverter", i, -1, ((_plain(s), 1.0),)) for i, s in enumerate(inverters)]
+    inverter_junctions = [
+        Junction("inverter", i, -1, ((_plain(s), 1.0),)) for i, s in enumerate(inverters)
+    ]
     return Plan(tuple(inverter_junctions + done + outputs), tuple(inverters))
 
 
@@ -139,7 +152,13 @@ def _plain(inverted: Source) -> Source:
     return Source(TORQUE if inverted.kind == INVERTED_TORQUE else BIAS, inverted.index)
 
 
-def _plan_ready_nodes(basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], done: list[Junction]) -> bool:
+def _plan_ready_nodes(
+    basis: Basis,
+    pending: list[int],
+    sources: list[Source],
+    sigmas: dict[int, int],
+    done: list[Junction],
+) -> bool:
     """Plan every pending node that can be fed now; True if any was."""
     progress = False
     for node in list(pending):
@@ -159,7 +178,9 @@ def _plan_ready_nodes(basis: Basis, pending: list[int], sources: list[Source], s
     return progress
 
 
-def _best_inverter(basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], n: int) -> Source | None:
+def _best_inverter(
+    basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], n: int
+) -> Source | None:
     best: tuple[int, Source] | None = None
     for joint in range(n):
         candidate = Source(INVERTED_TORQUE, joint)
@@ -167,7 +188,10 @@ def _best_inverter(basis: Basis, pending: list[int], sources: list[Source], sigm
             continue
         trial = [*sources, candidate]
         fed = sum(
-            any(solve_junction(basis, s * basis.arguments[k], trial, sigmas) is not None for s in (1, -1))
+            any(
+                solve_junction(basis, s * basis.arguments[k], trial, sigmas) is not None
+                for s in (1, -1)
+            )
             for k in pending
         )
         if fed and (best is None or fed > best[0]):
@@ -175,7 +199,13 @@ def _best_inverter(basis: Basis, pending: list[int], sources: list[Source], sigm
     return best[1] if best else None
 
 
-def _plan_outputs(resolver: Resolver, basis: Basis, sources: list[Source], sigmas: dict[int, int], inverters: list[Source]) -> list[Junction]:
+def _plan_outputs(
+    resolver: Resolver,
+    basis: Basis,
+    sources: list[Source],
+    sigmas: dict[int, int],
+    inverters: list[Source],
+) -> list[Junction]:
     if Source(INVERTED_BIAS, 0) not in sources:
         inverters.append(Source(INVERTED_BIAS, 0))
         sources.append(Source(INVERTED_BIAS, 0))
@@ -183,6 +213,9 @@ def _plan_outputs(resolver: Resolver, basis: Basis, sources: list[Source], sigma
     for output in resolver.outputs:
         inputs = solve_junction(basis, -basis.of_terms(output.terms), sources, sigmas)
         if inputs is None:
-            raise CircuitError(f"no polarity plan feeds the output of tendon {resolver.structure.tendons[output.tendon]}")
+            raise CircuitError(
+                "no polarity plan feeds the output of tendon "
+                f"{resolver.structure.tendons[output.tendon]}"
+            )
         junctions.append(Junction("output", output.tendon, 1, inputs))
     return junctions

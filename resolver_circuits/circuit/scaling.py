@@ -18,7 +18,6 @@ from resolver_circuits.circuit.plan import (
     INVERTED_BIAS,
     INVERTED_TORQUE,
     RECT_NEG,
-    RECT_POS,
     TORQUE,
     Plan,
     Source,
@@ -64,7 +63,14 @@ class Scaling:
         return negative if source.kind == RECT_NEG else positive
 
 
-def scale(resolver: Resolver, basis: Basis, bounds: Bounds, plan: Plan, max_torque_nm: tuple[float, ...], options: CircuitOptions) -> Scaling:
+def scale(
+    resolver: Resolver,
+    basis: Basis,
+    bounds: Bounds,
+    plan: Plan,
+    max_torque_nm: tuple[float, ...],
+    options: CircuitOptions,
+) -> Scaling:
     """Choose every scale (see the module docstring)."""
     radii = resolver.structure.radii
     v_per_nm = tuple(options.input_full_scale_v / t for t in max_torque_nm)
@@ -77,16 +83,25 @@ def scale(resolver: Resolver, basis: Basis, bounds: Bounds, plan: Plan, max_torq
             peaks[k] = (high, low) if sigma == 1 else (low, high)
     for k, (plus, minus) in peaks.items():
         if plus <= 0 or minus <= 0:
-            raise CircuitError(f"node x{k + 1} never conducts on one side over the torque box; check max_torque")
+            raise CircuitError(
+                f"node x{k + 1} never conducts on one side over the torque box; check max_torque"
+            )
     vfs = options.signal_full_scale_v
     branch = {k: (vfs / plus, vfs / minus) for k, (plus, minus) in peaks.items()}
     unbiased = [bounds.upper(basis.of_terms(o.terms), bias_max=0.0) for o in resolver.outputs]
     max_bias = options.max_bias_n or 0.25 * max(unbiased)
-    forces = tuple(
-        bounds.upper(basis.of_terms(o.terms), max_bias) for o in resolver.outputs
-    )
+    forces = tuple(bounds.upper(basis.of_terms(o.terms), max_bias) for o in resolver.outputs)
     force_scale = _nice_floor(vfs / max(forces))
-    return Scaling(v_per_nm, v_per_n, options.input_full_scale_v / max_bias, max_bias, force_scale, branch, peaks, forces)
+    return Scaling(
+        v_per_nm,
+        v_per_n,
+        options.input_full_scale_v / max_bias,
+        max_bias,
+        force_scale,
+        branch,
+        peaks,
+        forces,
+    )
 
 
 def _nice_floor(value: float) -> float:

@@ -39,10 +39,11 @@ class Basis:
 
     def rectified(self, node: int, polarity: Polarity, sign: int = 1) -> np.ndarray:
         """O+(sign x_k) or O-(sign x_k) as a vector."""
-        linear = sign * self.arguments[node]
-        if polarity is Polarity.PLUS:
-            return (self.absolute(node) + linear) / 2
-        return (self.absolute(node) - linear) / 2
+        linear: np.ndarray = sign * self.arguments[node]
+        half: np.ndarray = (
+            self.absolute(node) + (linear if polarity is Polarity.PLUS else -linear)
+        ) / 2
+        return half
 
     def _unit(self, index: int) -> np.ndarray:
         vector = np.zeros(self.size)

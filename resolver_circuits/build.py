@@ -1,0 +1,159 @@
+"""``build``: spec -> resolver -> circuit -> the files a person builds from (pure; no I/O).
+
+``<name>.cir`` (the SPICE contract), ``interface.json``, ``circuit.json`` (counts, stages with
+their equations and swings, scaling, nominal design error) and ``equations.md``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from resolver_circuits.circuit.lower import lower
+from resolver_circuits.circuit.model import Circuit
+from resolver_circuits.circuit.netlist import interface, write_netlist
+from resolver_circuits.circuit.nominal import NominalError, nominal_error
+from resolver_circuits.circuit.options import CircuitOptions
+from resolver_circuits.resolver import Resolver, derive
+from resolver_circuits.spec import Spec
+
+NOMINAL_POINTS = 4000
+
+
+@dataclass(frozen=True)
+class Build:
+    """Everything ``build`` produces, as data."""
+
+    spec: Spec
+    resolver: Resolver
+    circuit: Circuit
+    nominal: NominalError
+
+    @property
+    def netlist_name(self) -> str:
+        return f"{self.spec.name}.cir"
+
+    def netlist(self) -> str:
+        header = (
+            f"spec: {self.spec.name}; tree {self.resolver.tree_text}; "
+            f"op-amp {self.circuit.opamp_part}",
+            *("  " + line for line in self.resolver.equations("text").splitlines()[1:]),
+        )
+        return write_netlist(self.circuit, header)
+
+    def interface(self) -> dict[str, Any]:
+        return interface(self.circuit, self.netlist_name)
+
+    def files(self) -> dict[str, str]:
+        """File name -> content for the output folder."""
+        return {
+            self.netlist_name: self.netlist(),
+            "interface.json": _json(self.interface()),
+            "circuit.json": _json(circuit_document(self)),
+            "equations.md": equations_markdown(self),
+        }
+
+
+def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = None) -> Build:
+    """Derive, lower and check one spec."""
+    resolver = derive(spec.structure, tree=tree)
+    circuit = lower(resolver, spec, options)
+    return Build(spec, resolver, circuit, _nominal(spec, resolver, circuit))
+
+
+def _nominal(spec: Spec, resolver: Resolver, circuit: Circuit) -> NominalError:
+    rng = np.random.default_rng(0)
+    tau = rng.uniform(-1.0, 1.0, (NOMINAL_POINTS, spec.structure.n_joints)) * np.array(
+        spec.max_torque_nm
+    )
+    bias = rng.uniform(0.0, float(circuit.summary["max_bias_n"]), NOMINAL_POINTS)
+    forces = resolver.tensions(tau) + bias[:, None] * spec.structure.h_array()
+    return nominal_error(circuit, forces, tau, bias, spec.structure.tendons)
+
+
+def _json(document: Any) -> str:
+    return json.dumps(document, indent=2) + "\n"
+
+
+def _round(x: float) -> float:
+    return float(f"{x:.6g}")
+
+
+def circuit_document(result: Build) -> dict[str, Any]:
+    """``circuit.json``: counts, stages with equations, parts and swings, scaling, nominal error."""
+    c = result.circuit
+    stages = [
+        {
+            "name": s.name,
+            "role": s.role,
+            "section": s.section,
+            "equation": s.equation,
+            "level": s.level,
+            "swing_v": [_round(v) for v in s.swing_v],
+            "inputs": [
+                {
+                    "source": net,
+                    "resistors": list(group),
+                    "ohm": _round(sum(c.part(d).ohm for d in group)),
+                }
+                for net, group in zip(s.sources, s.inputs, strict=True)
+            ],
+            "feedback": [
+                {"resistors": list(g), "ohm": _round(sum(c.part(d).ohm for d in g))}
+                for g in s.feedback
+            ],
+            "diodes": list(s.diodes),
+        }
+        for s in c.stages
+    ]
+    summary = {k: (_round(v) if isinstance(v, float) else v) for k, v in c.summary.items()}
+    return {
+        "name": c.name,
+        "subckt": c.subckt,
+        "tree": result.resolver.tree_text,
+        "counts": {
+            k: summary[k]
+            for k in (
+                "opamps",
+                "packages",
+                "resistors",
+                "diodes",
+                "capacitors",
+                "depth",
+                "naive_opamps",
+            )
+        },
+        "inverters": summary["inverters"],
+        "scaling": {
+            k: summary[k]
+            for k in ("input_full_scale_v", "signal_full_scale_v", "force_v_per_n", "max_bias_n")
+        },
+        "parts": {
+            k: summary[k]
+            for k in ("opamp_model", "package", "resistor_series", "resistor_tolerance_pct")
+        },
+        "nominal_error": {
+            "max_pct_fs": _round(result.nominal.max_pct_fs),
+            "rms_pct_fs": _round(result.nominal.rms_pct_fs),
+            "points": result.nominal.points,
+        },
+        "stages": stages,
+    }
+
+
+def equations_markdown(result: Build) -> str:
+    """``equations.md``: the resolver's equations and the stage that computes each."""
+    lines = [
+        result.resolver.equations("markdown"),
+        "",
+        "| stage | op-amp | computes | swing bound (V) |",
+        "|---|---|---|---|",
+    ]
+    for s in result.circuit.stages:
+        equation = s.equation.replace("|", "\\|")
+        swing = ", ".join(f"{v:.2f}" for v in s.swing_v)
+        lines.append(f"| {s.name} | {s.section} | {equation} | {swing} |")
+    return "\n".join(lines) + "\n"

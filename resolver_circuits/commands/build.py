@@ -1,0 +1,45 @@
+"""``resolver-circuits build SPEC -o DIR``: the netlist, interface and reports."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from typing import Any
+
+from resolver_circuits.build import build
+from resolver_circuits.commands import SPEC_HELP
+from resolver_circuits.files import write_files
+from resolver_circuits.spec import resolve_spec
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "build", help="compile the resolver into an op-amp circuit and write its files"
+    )
+    p.add_argument("spec", help=SPEC_HELP)
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.add_argument("--tree", help="force the tree, e.g. '((1,2),(3,4))'")
+    p.add_argument(
+        "--opamp",
+        choices=("ideal", "tl07x", "opa2277"),
+        help="op-amp model (default: spec or tl07x)",
+    )
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = resolve_spec(args.spec)
+    options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
+    result = build(spec, tree=args.tree, options=options)
+    written = write_files(args.output, result.files())
+    c = result.circuit.summary
+    print(
+        f"{spec.name}: {c['opamps']} op-amps ({c['packages']} packages), "
+        f"{c['resistors']} resistors, {c['diodes']} diodes, depth {c['depth']}; "
+        f"nominal error {result.nominal.max_pct_fs:.4f}% FS",
+        file=sys.stderr,
+    )
+    for path in written:
+        print(path)
+    return 0
