@@ -9,11 +9,11 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from resolver_circuits.commands import build, check, demo, derive, simulate
+from resolver_circuits.commands import build, check, demo, derive, simulate, validate
 from resolver_circuits.errors import ResolverCircuitsError
 
 EXIT_USAGE = 2
-SUBCOMMANDS = (derive, check, build, demo, simulate)
+SUBCOMMANDS = (derive, check, build, validate, demo, simulate)
 
 
 def build_parser() -> argparse.ArgumentParser:

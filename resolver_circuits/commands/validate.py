@@ -1,0 +1,59 @@
+"""``resolver-circuits validate SPEC -o DIR``: the circuit in ngspice against the digital resolver."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+from typing import Any
+
+from resolver_circuits.build import build
+from resolver_circuits.commands import SPEC_HELP
+from resolver_circuits.dc_check import validate
+from resolver_circuits.files import write_files
+from resolver_circuits.spec import resolve_spec
+from resolver_circuits.validation_report import metrics_document, validation_files
+
+EXIT_GOAL_MISSED = 1
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("validate", help="DC and dynamic validation of the circuit in ngspice")
+    p.add_argument("spec", help=SPEC_HELP)
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.add_argument("--opamp", choices=("ideal", "tl07x", "opa2277"), help="op-amp model")
+    p.add_argument("--points", type=int, default=10_000, help="DC points (default 10000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random points")
+    p.add_argument("--tree", help="force the tree, e.g. '((1,2),(3,4))'")
+    p.add_argument("--dc-only", action="store_true", help="skip bandwidth and step settling")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    spec = resolve_spec(args.spec)
+    options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
+    result = build(spec, tree=args.tree, options=options)
+    print(
+        f"validate: {spec.name}: {args.points} DC points in ngspice ...",
+        file=sys.stderr,
+        flush=True,
+    )
+    validation = validate(result, max(args.points, 1), args.seed, dynamics=not args.dc_only)
+    files = {**result.files(), **validation_files(result, validation)}
+    files["timing.json"] = (
+        json.dumps({k: round(v, 3) for k, v in validation.seconds.items()}) + "\n"
+    )
+    for path in write_files(args.output, files):
+        print(path)
+    doc = metrics_document(result, validation)
+    line = (
+        f"{spec.name} ({doc['model']}): max error {doc['max_abs_error_pct_fs']}% FS "
+        f"(goal {doc['goal_max_error_pct_fs']}%), RMS {doc['rms_error_pct_fs']}% FS, "
+        f"{doc['points']} points in {validation.seconds['dc']:.1f} s, clipping {doc['clipping']}"
+    )
+    if not doc["passed"]:
+        print(f"resolver-circuits: validation failed: {line}", file=sys.stderr)
+        return EXIT_GOAL_MISSED
+    print(f"validate: {line}", file=sys.stderr)
+    return 0
