@@ -5,13 +5,19 @@ These run in CI with Debian's ngspice installed; they never skip.
 
 from __future__ import annotations
 
+import ast
 import math
+import os
+import subprocess
+import sys
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
+import resolver_circuits
 from resolver_circuits.errors import CircuitError, NgspiceMissingError, SimulationError
 from resolver_circuits.spice.models import PRESET_NAMES, diode_model_text, preset
 from resolver_circuits.spice.runner import (
@@ -205,3 +211,61 @@ def test_worker_crash_and_timeout_do_not_kill_the_caller(session: NgspiceSession
         transient(RC, iface, time_s, {"x": time_s}, 1.0, 1e-8, session=slow)
     y = operating_points(RC, iface, {"x": [1.0, 2.0]}, session=session)["y"]  # still works
     np.testing.assert_allclose(y, [1.0, 2.0], rtol=1e-9)
+
+
+# A plain script that starts workers at module level, with no ``if __name__ == "__main__":``
+# guard: workers started with multiprocessing's "spawn" re-imported it and died.
+UNGUARDED_SCRIPT = """\
+import numpy as np
+from resolver_circuits.spice.runner import operating_points
+NET = \"\"\"* test
+.subckt amp a y vcc vee
+r1 a y 1k
+r2 y 0 1k
+.ends amp
+\"\"\"
+VOLTS = {"units": "V", "volts_per_unit": 1.0}
+IFACE = {"subckt": "amp", "file": "x.cir", "pins": ["a", "y", "vcc", "vee"],
+         "inputs": {"a": VOLTS}, "outputs": {"y": VOLTS}, "supplies": {"vcc": 15.0, "vee": -15.0}}
+print(operating_points(NET, IFACE, {"a": np.linspace(-1, 1, 5)})["y"].tolist())
+"""
+
+
+def test_a_script_without_a_main_guard_runs(tmp_path: Path) -> None:
+    script = tmp_path / "unguarded.py"
+    script.write_text(UNGUARDED_SCRIPT, encoding="ascii")
+    root = str(Path(resolver_circuits.__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([root, os.environ.get("PYTHONPATH", "")])}
+    done = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "bootstrapping" not in done.stderr
+    y = ast.literal_eval(done.stdout.strip().splitlines()[-1])
+    np.testing.assert_allclose(y, [-0.5, -0.25, 0.0, 0.25, 0.5], rtol=1e-9, atol=1e-12)
+
+
+def test_a_worker_dying_at_start_for_another_reason_is_not_missing_ngspice(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / "PySpice").mkdir()
+    (tmp_path / "PySpice" / "__init__.py").write_text('raise RuntimeError("broken PySpice")\n')
+    monkeypatch.syspath_prepend(tmp_path)  # workers get our sys.path: they import this PySpice
+    with pytest.raises(SimulationError, match="exited while starting") as info:
+        operating_points(RC, interface("rc", ["x"], ["y"], 0.0), {"x": [1.0]}, workers=1)
+    assert not isinstance(info.value, NgspiceMissingError)
+    assert "RuntimeError: broken PySpice" in str(info.value)
+
+
+def test_workers_are_replaced_after_max_jobs() -> None:
+    iface = interface("rc", ["x"], ["y"], 0.0)
+    with NgspiceSession(workers=2, max_jobs_per_worker=1) as session:
+        for x in ([1.0, 2.0], [3.0], [4.0, 5.0, 6.0]):  # each call replaces both workers
+            y = operating_points(RC, iface, {"x": x}, session=session, chunk_size=2)["y"]
+            np.testing.assert_allclose(y, x, rtol=1e-9)

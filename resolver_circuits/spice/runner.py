@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from resolver_circuits.errors import CircuitError, SimulationError
+from resolver_circuits.spice.session import PEAK, Job, JobResult, NgspiceSession
 from resolver_circuits.spice.testbench import (
     Interface,
     ac_sources,
@@ -32,7 +33,6 @@ from resolver_circuits.spice.testbench import (
     node,
     testbench,
 )
-from resolver_circuits.spice.worker import PEAK, Job, JobResult, NgspiceSession
 
 __all__ = ["NgspiceSession", "bandwidths", "operating_points", "transient"]
 
