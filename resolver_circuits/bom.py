@@ -1,0 +1,121 @@
+"""Bill of materials from the Circuit model (pure), and its CSV text.
+
+One row per distinct (kind, value): designators grouped and naturally sorted (``R1, R2, R10``),
+the way KiCad and JLCPCB BOMs group them. Op-amp rows count packages (U1, U2); their sections
+are on the schematic.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+from dataclasses import dataclass
+
+from resolver_circuits.circuit.model import Circuit, Part
+from resolver_circuits.circuit.values import TOLERANCE_PCT, nearest
+
+COLUMNS = ("Designators", "Quantity", "Value", "Tolerance", "Series", "Package", "Description", "Part family")
+KIND_ORDER = {"opamp": 0, "resistor": 1, "diode": 2, "capacitor": 3}
+SERIES_PREFERENCE = ("E96", "E192", "E24")
+"""Inference order when the summary does not name the series (E96 is the lowering default)."""
+
+
+@dataclass(frozen=True, slots=True)
+class BomRow:
+    """One BOM line: every part of one kind and value."""
+
+    designators: tuple[str, ...]
+    value: str
+    tolerance: str
+    series: str
+    package: str
+    description: str
+    family: str
+    kind: str
+
+    @property
+    def quantity(self) -> int:
+        return len(self.designators)
+
+    def cells(self) -> tuple[str, ...]:
+        return (
+            ", ".join(self.designators),
+            str(self.quantity),
+            self.value,
+            self.tolerance,
+            self.series,
+            self.package,
+            self.description,
+            self.family,
+        )
+
+
+def natural_key(text: str) -> tuple[tuple[int, int | str], ...]:
+    """``R2`` before ``R10``: digit runs compare as numbers."""
+    return tuple((0, int(t)) if t.isdigit() else (1, t) for t in re.findall(r"\d+|\D+", text))
+
+
+def resistor_series(circuit: Circuit) -> str:
+    """The E-series of the circuit's resistors.
+
+    The summary's ``resistor_series`` when present; otherwise the first series of
+    ``SERIES_PREFERENCE`` that holds every resistor value.
+    """
+    if "resistor_series" in circuit.summary:
+        return str(circuit.summary["resistor_series"])
+    values = [p.ohm for p in circuit.parts_of("resistor")]
+    for series in SERIES_PREFERENCE:
+        if all(abs(nearest(series, v) / v - 1.0) < 1e-9 for v in values):
+            return series
+    return SERIES_PREFERENCE[0]
+
+
+def _sections(circuit: Circuit, package: str) -> int:
+    return sum(1 for s in circuit.sections if s.package == package)
+
+
+def _describe(circuit: Circuit, part: Part) -> tuple[str, str, str, str, str]:
+    """(tolerance, series, package, description, family) of a part."""
+    if part.kind == "resistor":
+        series = resistor_series(circuit)
+        tol = f"{TOLERANCE_PCT[series]:g}%"
+        return tol, series, "0603 (0805 for hand assembly)", f"thick-film resistor {tol}, 0.1 W", "resistor"
+    if part.kind == "diode":
+        return "", "", "SOD-123 (DO-35 through-hole)", "small-signal switching diode", part.value
+    if part.kind == "capacitor":
+        return "10%", "", "0603", "ceramic capacitor X7R 50 V, supply decoupling", "MLCC"
+    quad = _sections(circuit, part.designator) == 4
+    package = "SOIC-14" if quad else "SOIC-8"
+    description = f"{'quad' if quad else 'dual'} op-amp, {circuit.opamp_part} model"
+    return "", "", package, description, part.value
+
+
+def bom_rows(circuit: Circuit) -> list[BomRow]:
+    """The BOM rows of a circuit: op-amps, resistors (by value), diodes, capacitors.
+
+    Args:
+        circuit: the lowered circuit; every part in ``circuit.parts`` lands in exactly one row.
+
+    Returns:
+        Rows sorted by kind, then by value (resistors by resistance).
+    """
+    groups: dict[tuple[str, str], list[Part]] = {}
+    for part in circuit.parts:
+        groups.setdefault((part.kind, part.value), []).append(part)
+    rows: list[tuple[tuple[int, float, str], BomRow]] = []
+    for (kind, value), parts in groups.items():
+        tolerance, series, package, description, family = _describe(circuit, parts[0])
+        designators = tuple(sorted((p.designator for p in parts), key=natural_key))
+        row = BomRow(designators, value, tolerance, series, package, description, family, kind)
+        rows.append(((KIND_ORDER.get(kind, 9), parts[0].ohm, value), row))
+    return [row for _, row in sorted(rows, key=lambda r: r[0])]
+
+
+def write_bom_csv(rows: list[BomRow]) -> str:
+    """The BOM as CSV text (header row, ``\\n`` line ends, every field quoted when needed)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    writer.writerows(row.cells() for row in rows)
+    return buffer.getvalue()

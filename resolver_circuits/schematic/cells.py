@@ -1,0 +1,183 @@
+"""One drawing cell per stage (or per package, per pin group), in local coordinates.
+
+A cell's origin is its top-left corner; everything lies at y <= 0 and 0 <= x <= width.
+Stages read the way an analog engineer draws an inverting summer: source labels on the left,
+one input row each, a vertical summing-junction bus, the op-amp with its grounded + input, the
+feedback above (summer) or the two rectifier branches above and below (node), outputs leaving
+to the right through net labels.
+"""
+
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass, field
+
+from resolver_circuits.circuit.model import GROUND, Circuit, Stage
+from resolver_circuits.schematic.geometry import (
+    BODY,
+    CHAR_W,
+    OPAMP_W,
+    Ground,
+    Item,
+    NetLabel,
+    OpampSymbol,
+    Point,
+    Text,
+    TwoTerminal,
+    Wire,
+    label_width,
+)
+
+PITCH = 1.75
+"""Vertical distance of two input rows."""
+INPUT_SPAN = 5.0
+"""Length of an input row, label tip to bus (room for a series pair)."""
+TITLE_LINE = 0.45
+
+
+@dataclass(frozen=True, slots=True)
+class Cell:
+    items: tuple[Item, ...]
+    width: float
+    height: float
+
+
+@dataclass
+class _Items:
+    """Items of one cell under construction (local to one builder call)."""
+
+    circuit: Circuit
+    items: list[Item] = field(default_factory=list)
+
+    def wire(self, net: str, *points: Point) -> None:
+        self.items.append(Wire(net, tuple(points)))
+
+    def row(self, group: tuple[str, ...], a: Point, b: Point) -> None:
+        """Parts in series from a to b, evenly spaced, each labelled."""
+        count = len(group)
+        for k, designator in enumerate(group):
+            start = _lerp(a, b, k / count)
+            end = _lerp(a, b, (k + 1) / count)
+            self.part(designator, start, end)
+
+    def part(self, designator: str, start: Point, end: Point) -> None:
+        part = self.circuit.part(designator)
+        self.items.append(TwoTerminal(designator, part.kind, start, end))
+        cx, cy = (start[0] + end[0]) / 2, (start[1] + end[1]) / 2
+        if start[1] == end[1]:
+            self.items.append(Text(designator, (cx, cy + 0.32), "center", "bottom"))
+            self.items.append(Text(part.value, (cx, cy - 0.32), "center", "top"))
+        else:
+            dx = BODY[part.kind][1] + 0.12
+            self.items.append(Text(designator, (cx + dx, cy + 0.04), "left", "bottom"))
+            self.items.append(Text(part.value, (cx + dx, cy - 0.04), "left", "top"))
+
+    def opamp(self, designator: str, inn: Point) -> OpampSymbol:
+        """An op-amp section whose + input is grounded through a short lead."""
+        symbol = OpampSymbol(designator, inn)
+        self.items.append(symbol)
+        lead = (symbol.inp[0] - 0.6, symbol.inp[1])
+        self.wire(GROUND, symbol.inp, lead)
+        self.items.append(Ground(lead))
+        return symbol
+
+    def title(self, lines: list[str]) -> float:
+        """Title lines from the top; returns the y below them."""
+        for k, line in enumerate(lines):
+            self.items.append(Text(line, (0.0, -k * TITLE_LINE), "left", "top"))
+        return -len(lines) * TITLE_LINE
+
+
+def _lerp(a: Point, b: Point, t: float) -> Point:
+    return (round(a[0] + (b[0] - a[0]) * t, 4), round(a[1] + (b[1] - a[1]) * t, 4))
+
+
+def _inputs(b: _Items, stage: Stage, x_tip: float, x_bus: float, y_top: float) -> float:
+    """Input rows from y_top down; returns the lowest row's y."""
+    y = y_top
+    for k, (group, source) in enumerate(zip(stage.inputs, stage.sources, strict=True)):
+        y = y_top - k * PITCH
+        b.items.append(NetLabel(source, (x_tip, y), label_width(source), body_left=True))
+        b.row(group, (x_tip, y), (x_bus, y))
+    return y
+
+
+def _title(stage: Stage, width: float) -> list[str]:
+    chars = max(int(width / CHAR_W), 20)
+    head = f"{stage.name} ({stage.section}, level {stage.level})"
+    equation = stage.equation.split(";")[0]
+    return [head, *textwrap.wrap(equation, chars)]
+
+
+def summer_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
+    """An inverting summer (tendon output or inverter): feedback above the op-amp."""
+    b = _Items(circuit)
+    x_bus = label_w + INPUT_SPAN
+    x_op = x_bus + 1.2
+    x_fb = x_op + OPAMP_W + 0.8
+    x_end = x_fb + 1.0
+    out = stage.outputs[0]
+    width = x_end + label_width(out) + 0.4
+    y_fb = b.title(_title(stage, width)) - 1.0
+    symbol = b.opamp(stage.section, (x_op, y_fb - 1.75))
+    b.row(stage.feedback[0], (x_bus, y_fb), (x_fb, y_fb))
+    b.wire(out, (x_fb, y_fb), (x_fb, symbol.out[1]))
+    b.wire(out, symbol.out, (x_end, symbol.out[1]))
+    b.items.append(NetLabel(out, (x_end, symbol.out[1]), label_width(out), body_left=False))
+    y_low = _inputs(b, stage, label_w, x_bus, symbol.inn[1] + PITCH / 2)
+    b.wire(stage.junction, (x_bus, y_fb), (x_bus, min(y_low, symbol.inn[1])))
+    b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
+    bottom = min(y_low - 0.7, symbol.inp[1] - 1.4)
+    return Cell(tuple(b.items), width, -bottom)
+
+
+def node_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
+    """An inverting precision rectifier: -O+(u) branch above the op-amp, +O-(u) below.
+
+    The negative-branch diode points from its branch net down to the op-amp output, the
+    positive-branch diode from the op-amp output down to its branch net (as in the netlist).
+    """
+    b = _Items(circuit)
+    oa, neg, pos = stage.outputs
+    x_bus = label_w + INPUT_SPAN
+    x_op = x_bus + 1.2
+    x_d = x_op + OPAMP_W + 1.6
+    x_end = x_d + 1.0
+    width = x_end + max(label_width(neg), label_width(pos)) + 0.4
+    y_neg = b.title(_title(stage, width)) - 1.0
+    symbol = b.opamp(stage.section, (x_op, y_neg - 2.0))
+    y_out = symbol.out[1]
+    y_pos = symbol.inp[1] - 1.6
+    b.row(stage.feedback[0], (x_bus, y_neg), (x_d, y_neg))
+    b.row(stage.feedback[1], (x_bus, y_pos), (x_d, y_pos))
+    d_neg, d_pos = stage.diodes
+    b.part(d_neg, (x_d, y_neg), (x_d, y_out))
+    b.part(d_pos, (x_d, y_out), (x_d, y_pos))
+    b.wire(oa, symbol.out, (x_d, y_out))
+    for net, y in ((neg, y_neg), (pos, y_pos)):
+        b.wire(net, (x_d, y), (x_end, y))
+        b.items.append(NetLabel(net, (x_end, y), label_width(net), body_left=False))
+    y_low = _inputs(b, stage, label_w, x_bus, symbol.inn[1] + PITCH / 2)
+    b.wire(stage.junction, (x_bus, y_neg), (x_bus, min(y_low, y_pos)))
+    b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
+    return Cell(tuple(b.items), width, -(min(y_low, y_pos) - 0.9))
+
+
+def stage_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
+    """The cell of any stage."""
+    if stage.role == "node":
+        return node_cell(circuit, stage, label_w)
+    return summer_cell(circuit, stage, label_w)
+
+
+def tie_cell(circuit: Circuit, designator: str, net: str) -> Cell:
+    """An unused section tied off as a grounded follower (output to - input, + to ground)."""
+    b = _Items(circuit)
+    y = b.title([f"{designator} unused", "grounded follower"]) - 1.6
+    x_in = 1.2
+    symbol = b.opamp(designator, (x_in, y))
+    x_r = symbol.out[0] + 0.6
+    loop = (symbol.out, (x_r, symbol.out[1]), (x_r, y + 1.0), (x_in - 0.5, y + 1.0))
+    b.wire(net, *loop, (x_in - 0.5, y), symbol.inn)
+    return Cell(tuple(b.items), x_r + 1.0, -(symbol.inp[1] - 1.3))
+
