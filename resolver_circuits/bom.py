@@ -15,7 +15,16 @@ from dataclasses import dataclass
 from resolver_circuits.circuit.model import Circuit, Part
 from resolver_circuits.circuit.values import TOLERANCE_PCT, nearest
 
-COLUMNS = ("Designators", "Quantity", "Value", "Tolerance", "Series", "Package", "Description", "Part family")
+COLUMNS = (
+    "Designators",
+    "Quantity",
+    "Value",
+    "Tolerance",
+    "Series",
+    "Package",
+    "Description",
+    "Part family",
+)
 KIND_ORDER = {"opamp": 0, "resistor": 1, "diode": 2, "capacitor": 3}
 SERIES_PREFERENCE = ("E96", "E192", "E24")
 """Inference order when the summary does not name the series (E96 is the lowering default)."""
@@ -80,7 +89,13 @@ def _describe(circuit: Circuit, part: Part) -> tuple[str, str, str, str, str]:
     if part.kind == "resistor":
         series = resistor_series(circuit)
         tol = f"{TOLERANCE_PCT[series]:g}%"
-        return tol, series, "0603 (0805 for hand assembly)", f"thick-film resistor {tol}, 0.1 W", "resistor"
+        return (
+            tol,
+            series,
+            "0603 (0805 for hand assembly)",
+            f"thick-film resistor {tol}, 0.1 W",
+            "resistor",
+        )
     if part.kind == "diode":
         return "", "", "SOD-123 (DO-35 through-hole)", "small-signal switching diode", part.value
     if part.kind == "capacitor":

@@ -21,7 +21,13 @@ def _circuit(name: str = "fully-coupled") -> Circuit:
 
 
 def test_natural_order() -> None:
-    assert sorted(["R10", "R2", "R1", "C3", "R21"], key=natural_key) == ["C3", "R1", "R2", "R10", "R21"]
+    assert sorted(["R10", "R2", "R1", "C3", "R21"], key=natural_key) == [
+        "C3",
+        "R1",
+        "R2",
+        "R10",
+        "R21",
+    ]
 
 
 @pytest.mark.parametrize("name", BUILTINS)

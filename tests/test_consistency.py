@@ -35,7 +35,9 @@ def _netlist_parts(circuit: Circuit) -> Counter[str]:
 
 def _drawn_parts(circuit: Circuit) -> Counter[str]:
     items = layout_schematic(circuit).items()
-    return Counter(i.designator for i in items if isinstance(i, TwoTerminal | OpampSymbol | PackageBox))
+    return Counter(
+        i.designator for i in items if isinstance(i, TwoTerminal | OpampSymbol | PackageBox)
+    )
 
 
 def _check(circuit: Circuit) -> None:
@@ -63,7 +65,12 @@ def _check_connections(circuit: Circuit) -> None:
         component_of.setdefault(net, set()).add(found[key])
     assert {c: n for c, n in net_of.items() if len(n) > 1} == {}, "drawing shorts nets"
     assert {n: c for n, c in component_of.items() if len(c) > 1} == {}, "drawing splits a net"
-    wires = [(s.number, k, i) for s in schematic.sheets for k, i in enumerate(s.items) if isinstance(i, Wire)]
+    wires = [
+        (s.number, k, i)
+        for s in schematic.sheets
+        for k, i in enumerate(s.items)
+        if isinstance(i, Wire)
+    ]
     for number, index, wire in wires:
         assert net_of.get(found[("wire", f"{number}:{index}")], {wire.net}) == {wire.net}
 

@@ -11,7 +11,15 @@ from resolver_circuits import builtin, derive
 from resolver_circuits.circuit.lower import lower
 from resolver_circuits.circuit.model import Circuit
 from resolver_circuits.schematic import draw_block_diagram, draw_schematic, layout_schematic
-from resolver_circuits.schematic.geometry import Box, NetLabel, OpampSymbol, Sheet, Text, TwoTerminal, extent
+from resolver_circuits.schematic.geometry import (
+    Box,
+    NetLabel,
+    OpampSymbol,
+    Sheet,
+    Text,
+    TwoTerminal,
+    extent,
+)
 from resolver_circuits.schematic.layout import MAX_HEIGHT, MAX_WIDTH
 from resolver_circuits.spec import BUILTINS, Spec
 from resolver_circuits.structure import Structure
@@ -36,7 +44,14 @@ def _boxes(sheet: Sheet) -> list[tuple[str, Box]]:
     for item in sheet.items:
         box = extent(item)
         if box is not None:
-            out.append((type(item).__name__ + ":" + getattr(item, "designator", getattr(item, "text", "")), box))
+            out.append(
+                (
+                    type(item).__name__
+                    + ":"
+                    + getattr(item, "designator", getattr(item, "text", "")),
+                    box,
+                )
+            )
     return out
 
 
@@ -69,7 +84,9 @@ def test_sections_and_labels_named() -> None:
     items = layout_schematic(_circuit()).items()
     sections = {i.designator for i in items if isinstance(i, OpampSymbol)}
     assert sections == {f"U{p}{s}" for p in (1, 2) for s in "ABCD"}
-    assert {"n_x1_neg", "n_x1_pos", "tau_q1", "f_f4"} <= {i.net for i in items if isinstance(i, NetLabel)}
+    assert {"n_x1_neg", "n_x1_pos", "tau_q1", "f_f4"} <= {
+        i.net for i in items if isinstance(i, NetLabel)
+    }
 
 
 def test_output_is_deterministic(tmp_path: Path) -> None:
@@ -77,11 +94,17 @@ def test_output_is_deterministic(tmp_path: Path) -> None:
     (tmp_path / "a").mkdir()
     first = draw_schematic(circuit, tmp_path / "a" / "schematic.svg")
     second = draw_schematic(_circuit(), tmp_path / "schematic.svg")
-    assert [p.name for p in first] == [p.name for p in second] == ["schematic.svg", "schematic-2.svg"][: len(first)]
+    assert (
+        [p.name for p in first]
+        == [p.name for p in second]
+        == ["schematic.svg", "schematic-2.svg"][: len(first)]
+    )
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
     assert b"<svg" in first[0].read_bytes()
     a = draw_block_diagram(circuit, tmp_path / "a" / "block-diagram.svg")
-    b = draw_block_diagram(derive(builtin("fully-coupled").structure), tmp_path / "block-diagram.svg")
+    b = draw_block_diagram(
+        derive(builtin("fully-coupled").structure), tmp_path / "block-diagram.svg"
+    )
     assert a.read_bytes().startswith(b"<svg") and b.stat().st_size > 0
 
 
@@ -103,8 +126,19 @@ def test_diodes_point_the_netlist_way() -> None:
     """Drawn start is the anode: the negative branch diode runs from its branch net down to the
     op-amp output, the positive one from the output down to its branch net."""
     circuit = _circuit()
-    drawn = {i.designator: i for i in layout_schematic(circuit).items() if isinstance(i, TwoTerminal)}
+    drawn = {
+        i.designator: i for i in layout_schematic(circuit).items() if isinstance(i, TwoTerminal)
+    }
     for stage in (s for s in circuit.stages if s.role == "node"):
         neg, pos = (drawn[d] for d in stage.diodes)
         assert neg.start[1] > neg.end[1] and pos.start[1] > pos.end[1]
         assert neg.end == pos.start
+
+
+def test_doc_images_are_current(tmp_path: Path) -> None:
+    from resolver_circuits.schematic.outputs import write_doc_images
+
+    docs = Path(__file__).resolve().parent.parent / "docs" / "images"
+    for path in write_doc_images(tmp_path):
+        if path.suffix == ".svg":
+            assert path.read_bytes() == (docs / path.name).read_bytes(), f"regenerate {path.name}"

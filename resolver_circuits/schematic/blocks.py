@@ -50,9 +50,15 @@ def _stage_block(stage: Stage) -> Block:
 
 def blocks_of(circuit: Circuit) -> list[Block]:
     """The blocks in flow order: input pins, inverters, nodes by level, outputs."""
-    pins = [Block(p.name, (p.name, p.units), (), (p.name,), ("",)) for p in circuit.pins if p.direction == "input"]
+    pins = [
+        Block(p.name, (p.name, p.units), (), (p.name,), ("",))
+        for p in circuit.pins
+        if p.direction == "input"
+    ]
     order = {"inverter": 0, "node": 1, "output": 2}
-    stages = sorted(circuit.stages, key=lambda s: (order[s.role], s.level if s.role == "node" else 0))
+    stages = sorted(
+        circuit.stages, key=lambda s: (order[s.role], s.level if s.role == "node" else 0)
+    )
     return pins + [_stage_block(s) for s in stages]
 
 
@@ -83,7 +89,9 @@ def _place(blocks: list[Block]) -> list[_Placed]:
 
 def block_drawing(circuit: Circuit, canvas: str = "svg") -> schemdraw.Drawing:
     """The block diagram as a schemdraw drawing."""
-    drawing = schemdraw.Drawing(canvas=canvas, show=False, fontsize=FONT_PT, lw=1.0, font="DejaVu Sans")
+    drawing = schemdraw.Drawing(
+        canvas=canvas, show=False, fontsize=FONT_PT, lw=1.0, font="DejaVu Sans"
+    )
     placed = _place(blocks_of(circuit))
     bottom = -max(p.height for p in placed)
     sources: dict[str, Point] = {}
@@ -96,7 +104,9 @@ def block_drawing(circuit: Circuit, canvas: str = "svg") -> schemdraw.Drawing:
     for p in placed:
         for k, net in enumerate(p.block.inputs):
             x = p.port(k, len(p.block.inputs), False)
-            drawing.add(elm.Arrow(headwidth=0.25, headlength=0.3).endpoints((x, tracks[net]), (x, bottom)))
+            drawing.add(
+                elm.Arrow(headwidth=0.25, headlength=0.3).endpoints((x, tracks[net]), (x, bottom))
+            )
             taps.setdefault(net, []).append(x)
     ends = {net: max(xs) for net, xs in taps.items()}
     for net, xs in taps.items():
@@ -105,23 +115,54 @@ def block_drawing(circuit: Circuit, canvas: str = "svg") -> schemdraw.Drawing:
     for net, (x, y) in sources.items():
         if net in ends:
             drawing.add(_path(((x, y), (x, tracks[net]), (ends[net], tracks[net]))))
-    drawing.add(elm.Label().at((0.0, 1.6)).label(f"torque resolver '{circuit.name}': signal flow", halign="left", valign="bottom", fontsize=12))
+    drawing.add(
+        elm.Label()
+        .at((0.0, 1.6))
+        .label(
+            f"torque resolver '{circuit.name}': signal flow",
+            halign="left",
+            valign="bottom",
+            fontsize=12,
+        )
+    )
     return drawing
 
 
 def _block(drawing: schemdraw.Drawing, p: _Placed, bottom: float) -> None:
     top = bottom + p.height
-    drawing.add(_path(((p.x, bottom), (p.x + p.width, bottom), (p.x + p.width, top), (p.x, top), (p.x, bottom))))
+    drawing.add(
+        _path(
+            (
+                (p.x, bottom),
+                (p.x + p.width, bottom),
+                (p.x + p.width, top),
+                (p.x, top),
+                (p.x, bottom),
+            )
+        )
+    )
     for k, line in enumerate(p.block.lines):
-        drawing.add(elm.Label().at((p.x + 0.4, top - 0.3 - k * LINE)).label(line, halign="left", valign="top"))
+        drawing.add(
+            elm.Label()
+            .at((p.x + 0.4, top - 0.3 - k * LINE))
+            .label(line, halign="left", valign="top")
+        )
     for k, name in enumerate(p.block.port_names):
         x = p.port(k, len(p.block.outputs), True)
         if name:
-            drawing.add(elm.Label().at((x, bottom + 0.12)).label(name, halign="center", valign="bottom", fontsize=6.5))
+            drawing.add(
+                elm.Label()
+                .at((x, bottom + 0.12))
+                .label(name, halign="center", valign="bottom", fontsize=6.5)
+            )
     if p.block.name.startswith("F_"):
         x = p.x + p.width / 2
         drawing.add(elm.Arrow(headwidth=0.25, headlength=0.3).endpoints((x, top), (x, top + 0.9)))
-        drawing.add(elm.Label().at((x, top + 0.95)).label(p.block.outputs[0], halign="center", valign="bottom"))
+        drawing.add(
+            elm.Label()
+            .at((x, top + 0.95))
+            .label(p.block.outputs[0], halign="center", valign="bottom")
+        )
 
 
 def draw_block_diagram(circuit_or_resolver: Circuit | Resolver, path: str | Path) -> Path:

@@ -92,14 +92,17 @@ def _lerp(a: Point, b: Point, t: float) -> Point:
     return (round(a[0] + (b[0] - a[0]) * t, 4), round(a[1] + (b[1] - a[1]) * t, 4))
 
 
-def _inputs(b: _Items, stage: Stage, x_tip: float, x_bus: float, y_top: float) -> float:
-    """Input rows from y_top down; returns the lowest row's y."""
-    y = y_top
-    for k, (group, source) in enumerate(zip(stage.inputs, stage.sources, strict=True)):
-        y = y_top - k * PITCH
+def _inputs(b: _Items, stage: Stage, x_tip: float, x_bus: float, avoid: tuple[float, ...]) -> float:
+    """Input rows, top down from the first row position clear of the ``avoid`` heights (where
+    the bus meets feedback rows or the op-amp); returns the lowest row's y."""
+    y = max(avoid) - PITCH / 2
+    for group, source in zip(stage.inputs, stage.sources, strict=True):
+        while any(abs(y - a) < 0.8 for a in avoid):
+            y -= PITCH / 2
         b.items.append(NetLabel(source, (x_tip, y), label_width(source), body_left=True))
         b.row(group, (x_tip, y), (x_bus, y))
-    return y
+        y -= PITCH
+    return y + PITCH
 
 
 def _title(stage: Stage, width: float) -> list[str]:
@@ -124,7 +127,7 @@ def summer_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     b.wire(out, (x_fb, y_fb), (x_fb, symbol.out[1]))
     b.wire(out, symbol.out, (x_end, symbol.out[1]))
     b.items.append(NetLabel(out, (x_end, symbol.out[1]), label_width(out), body_left=False))
-    y_low = _inputs(b, stage, label_w, x_bus, symbol.inn[1] + PITCH / 2)
+    y_low = _inputs(b, stage, label_w, x_bus, (y_fb, symbol.inn[1]))
     b.wire(stage.junction, (x_bus, y_fb), (x_bus, min(y_low, symbol.inn[1])))
     b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
     bottom = min(y_low - 0.7, symbol.inp[1] - 1.4)
@@ -157,7 +160,7 @@ def node_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     for net, y in ((neg, y_neg), (pos, y_pos)):
         b.wire(net, (x_d, y), (x_end, y))
         b.items.append(NetLabel(net, (x_end, y), label_width(net), body_left=False))
-    y_low = _inputs(b, stage, label_w, x_bus, symbol.inn[1] + PITCH / 2)
+    y_low = _inputs(b, stage, label_w, x_bus, (y_neg, symbol.inn[1], y_pos))
     b.wire(stage.junction, (x_bus, y_neg), (x_bus, min(y_low, y_pos)))
     b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
     return Cell(tuple(b.items), width, -(min(y_low, y_pos) - 0.9))
@@ -180,4 +183,3 @@ def tie_cell(circuit: Circuit, designator: str, net: str) -> Cell:
     loop = (symbol.out, (x_r, symbol.out[1]), (x_r, y + 1.0), (x_in - 0.5, y + 1.0))
     b.wire(net, *loop, (x_in - 0.5, y), symbol.inn)
     return Cell(tuple(b.items), x_r + 1.0, -(symbol.inp[1] - 1.3))
-

@@ -53,7 +53,10 @@ def _terminals(item: Item) -> list[tuple[Key, Point]]:
         case TwoTerminal():
             return [((item.designator, "0"), item.start), ((item.designator, "1"), item.end)]
         case OpampSymbol():
-            return [((item.designator, n), p) for n, p in (("inn", item.inn), ("inp", item.inp), ("out", item.out))]
+            return [
+                ((item.designator, n), p)
+                for n, p in (("inn", item.inn), ("inp", item.inp), ("out", item.out))
+            ]
         case PackageBox():
             return [((item.designator, VCC), item.vcc), ((item.designator, VEE), item.vee)]
         case Terminal():
@@ -96,7 +99,9 @@ def drawn_terminals(schematic: Schematic) -> tuple[dict[Key, object], list[Key]]
                 found[key] = _find(parent, (sheet.number, point))
                 order.append(key)
             if isinstance(item, Wire):
-                found[("wire", f"{sheet.number}:{index}")] = _find(parent, (sheet.number, item.points[0]))
+                found[("wire", f"{sheet.number}:{index}")] = _find(
+                    parent, (sheet.number, item.points[0])
+                )
     return found, order
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal, cast
 
 import schemdraw
 import schemdraw.elements as elm
@@ -32,6 +33,8 @@ from resolver_circuits.schematic.geometry import (
 )
 from resolver_circuits.schematic.layout import Schematic, layout_schematic
 
+Halign = Literal["center", "left", "right"]
+Valign = Literal["center", "top", "bottom", "base"]
 FORMATS = (".svg", ".png", ".pdf")
 PNG_DPI = 110
 
@@ -48,27 +51,52 @@ def _at(p: Point) -> Point:
     return (float(p[0]), float(p[1]))
 
 
+TWO_TERMINALS: dict[str, type[elm.Element2Term]] = {
+    "resistor": elm.Resistor,
+    "diode": elm.Diode,
+    "capacitor": elm.Capacitor,
+}
+
+
 def _two_terminal(item: TwoTerminal) -> elm.Element:
-    element = {"resistor": elm.Resistor, "diode": elm.Diode, "capacitor": elm.Capacitor}[item.kind]
-    return element().endpoints(_at(item.start), _at(item.end))
+    element: elm.Element = TWO_TERMINALS[item.kind]().endpoints(_at(item.start), _at(item.end))
+    return element
 
 
 def _opamp(item: OpampSymbol) -> elm.Element:
-    return elm.Opamp().anchor("in1").at(_at(item.inn)).label(item.designator, loc="center", fontsize=FONT_PT - 0.5, ofst=(-0.2, 0))
+    element: elm.Element = (
+        elm.Opamp()
+        .anchor("in1")
+        .at(_at(item.inn))
+        .label(item.designator, loc="center", fontsize=FONT_PT - 0.5, ofst=(-0.2, 0))
+    )
+    return element
 
 
 def _package(item: PackageBox) -> elm.Element:
     b = item.box
-    return _path(((b.xmin, b.ymin), (b.xmax, b.ymin), (b.xmax, b.ymax), (b.xmin, b.ymax), (b.xmin, b.ymin)))
+    return _path(
+        ((b.xmin, b.ymin), (b.xmax, b.ymin), (b.xmax, b.ymax), (b.xmin, b.ymax), (b.xmin, b.ymin))
+    )
 
 
 def _label(item: NetLabel) -> elm.Element:
     x = item.at[0] if item.body_left else item.at[0] + item.width
-    return elm.Tag(width=item.width).left().at((x, item.at[1])).label(item.net, fontsize=FONT_PT)
+    tag: elm.Element = elm.Tag(width=item.width).left().at((x, item.at[1]))
+    return cast(elm.Element, tag.label(item.net, fontsize=FONT_PT))
 
 
 def _text(item: Text) -> elm.Element:
-    return elm.Label().at(_at(item.at)).label(item.text, halign=item.halign, valign=item.valign, fontsize=item.size)
+    return text_element(item.text, item.at, item.halign, item.valign, item.size)
+
+
+def text_element(text: str, at: Point, halign: str, valign: str, size: float) -> elm.Element:
+    """A free text label (alignment strings as in ``Text``)."""
+    label: elm.Element = elm.Label().at(_at(at))
+    labelled = label.label(
+        text, halign=cast(Halign, halign), valign=cast(Valign, valign), fontsize=size
+    )
+    return cast(elm.Element, labelled)
 
 
 def element_of(item: Item) -> elm.Element:
@@ -103,7 +131,7 @@ def _path(points: tuple[Point, ...]) -> elm.Element:
 def _package_text(item: PackageBox) -> elm.Element:
     b = item.box
     centre = ((b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2)
-    return elm.Label().at(centre).label(f"{item.designator}\n{item.value}", halign="center", valign="center", fontsize=FONT_PT)
+    return text_element(f"{item.designator}\n{item.value}", centre, "center", "center", FONT_PT)
 
 
 def sheet_drawing(sheet: Sheet, canvas: str = "svg") -> tuple[schemdraw.Drawing, tuple[Drawn, ...]]:
@@ -113,7 +141,9 @@ def sheet_drawing(sheet: Sheet, canvas: str = "svg") -> tuple[schemdraw.Drawing,
         sheet: one sheet of a layout.
         canvas: ``svg`` (schemdraw's own backend) or ``matplotlib``.
     """
-    drawing = schemdraw.Drawing(canvas=canvas, show=False, fontsize=FONT_PT, lw=1.1, font="DejaVu Sans")
+    drawing = schemdraw.Drawing(
+        canvas=canvas, show=False, fontsize=FONT_PT, lw=1.1, font="DejaVu Sans"
+    )
     drawn: list[Drawn] = []
     for item in sheet.items:
         element = drawing.add(element_of(item))
@@ -121,14 +151,23 @@ def sheet_drawing(sheet: Sheet, canvas: str = "svg") -> tuple[schemdraw.Drawing,
             drawing.add(_package_text(item))
         if isinstance(item, TwoTerminal | OpampSymbol):
             names = ("start", "end") if isinstance(item, TwoTerminal) else ("in1", "in2", "out")
-            anchors = {n: (round(float(getattr(element, n)[0]), 4), round(float(getattr(element, n)[1]), 4)) for n in names}
+            anchors = {
+                n: (
+                    round(float(getattr(element, n)[0]), 4),
+                    round(float(getattr(element, n)[1]), 4),
+                )
+                for n in names
+            }
             drawn.append(Drawn(item.designator, anchors))
     return drawing, tuple(drawn)
 
 
 def sheet_paths(path: Path, count: int) -> tuple[Path, ...]:
     """``schematic.svg``, ``schematic-2.svg``, ...: one file per sheet."""
-    return tuple(path if k == 0 else path.with_name(f"{path.stem}-{k + 1}{path.suffix}") for k in range(count))
+    return tuple(
+        path if k == 0 else path.with_name(f"{path.stem}-{k + 1}{path.suffix}")
+        for k in range(count)
+    )
 
 
 def draw_schematic(circuit: Circuit, path: str | Path) -> tuple[Path, ...]:
@@ -178,4 +217,11 @@ def write_matplotlib(drawing: schemdraw.Drawing, target: Path) -> None:
         metadata: dict[str, str | None] = {"Software": None}
     else:
         metadata = {"Creator": None, "Producer": None, "CreationDate": None}
-    figure.savefig(target, dpi=PNG_DPI, metadata=metadata, bbox_inches="tight", pad_inches=0.15, facecolor="white")
+    figure.savefig(
+        target,
+        dpi=PNG_DPI,
+        metadata=metadata,
+        bbox_inches="tight",
+        pad_inches=0.15,
+        facecolor="white",
+    )

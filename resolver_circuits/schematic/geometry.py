@@ -55,17 +55,17 @@ class OpampSymbol:
 
     @property
     def inp(self) -> Point:
-        return (self.inn[0], self.inn[1] - OPAMP_IN_GAP)
+        return (self.inn[0], round(self.inn[1] - OPAMP_IN_GAP, 4))
 
     @property
     def out(self) -> Point:
-        return (self.inn[0] + OPAMP_W, self.inn[1] - OPAMP_IN_GAP / 2)
+        return (round(self.inn[0] + OPAMP_W, 4), round(self.inn[1] - OPAMP_IN_GAP / 2, 4))
 
 
 OPAMP_W = 2.165
 """schemdraw's ``Opamp``: output this far right of ``in1`` ..."""
 OPAMP_IN_GAP = 1.25
-"""... and ``in2`` this far below ``in1``; the triangle spans ``in1.y + 0.625`` to ``in2.y - 0.625``."""
+"""... and ``in2`` this far below; the triangle spans in1.y + 0.625 down to in2.y - 0.625."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,7 +127,9 @@ class Text:
     size: float = FONT_PT
 
 
-Item = TwoTerminal | OpampSymbol | PackageBox | Wire | NetLabel | Ground | Terminal | Junction | Text
+Item = (
+    TwoTerminal | OpampSymbol | PackageBox | Wire | NetLabel | Ground | Terminal | Junction | Text
+)
 
 
 @dataclass(frozen=True, slots=True)

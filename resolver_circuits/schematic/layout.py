@@ -58,7 +58,9 @@ def _groups(circuit: Circuit) -> list[tuple[str, list[Cell]]]:
         groups.append(("inverters", [stage_cell(circuit, s, label_w) for s in inverters]))
     for level in sorted({s.level for s in stages if s.role == "node"}):
         nodes = [s for s in stages if s.role == "node" and s.level == level]
-        groups.append((f"rectifier level {level}", [stage_cell(circuit, s, label_w) for s in nodes]))
+        groups.append(
+            (f"rectifier level {level}", [stage_cell(circuit, s, label_w) for s in nodes])
+        )
     outputs = [s for s in stages if s.role == "output"]
     groups.append(("tendon forces", [stage_cell(circuit, s, label_w) for s in outputs]))
     groups.append(("output pins", [output_pins_cell(circuit)]))
@@ -71,7 +73,9 @@ def _power_cells(circuit: Circuit) -> list[Cell]:
     for package in circuit.parts_of("opamp"):
         sections = [s for s in circuit.sections if s.package == package.designator]
         caps = tuple(
-            c.designator for c in circuit.parts_of("capacitor") if c.role.startswith(f"decoupling {package.designator} ")
+            c.designator
+            for c in circuit.parts_of("capacitor")
+            if c.role.startswith(f"decoupling {package.designator} ")
         )
         cells.append(power_cell(circuit, package.designator, (caps[0], caps[1]), len(sections)))
         cells += [tie_cell(circuit, s.designator, s.out) for s in sections if s.stage is None]
@@ -110,7 +114,9 @@ def layout_schematic(circuit: Circuit) -> Schematic:
     return Schematic(circuit.name, sheets)
 
 
-def _sheet(circuit: Circuit, number: int, count: int, columns: list[tuple[str, list[Cell]]]) -> Sheet:
+def _sheet(
+    circuit: Circuit, number: int, count: int, columns: list[tuple[str, list[Cell]]]
+) -> Sheet:
     title = f"torque resolver '{circuit.name}' ({circuit.subckt}), sheet {number} of {count}"
     items: list[Item] = [Text(title, (MARGIN, -MARGIN), "left", "top", 12.0)]
     x = MARGIN
@@ -124,7 +130,9 @@ def _sheet(circuit: Circuit, number: int, count: int, columns: list[tuple[str, l
         bottom = min(bottom, y)
         x += max(c.width for c in cells) + COLUMN_GAP
     items += [Junction(p) for p in junction_points(items)]
-    return Sheet(number, tuple(items), round(x - COLUMN_GAP + MARGIN, 4), round(-bottom + MARGIN, 4))
+    return Sheet(
+        number, tuple(items), round(x - COLUMN_GAP + MARGIN, 4), round(-bottom + MARGIN, 4)
+    )
 
 
 def connection_points(item: Item) -> tuple[Point, ...]:

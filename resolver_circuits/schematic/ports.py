@@ -22,7 +22,11 @@ POWER_PINS = {4: (4, 11), 2: (8, 4)}
 
 
 def _scale(pin: Pin) -> str:
-    return f"{pin.volts_per_unit:.4g} V/({pin.units})" if "*" in pin.units else f"{pin.volts_per_unit:.4g} V/{pin.units}"
+    return (
+        f"{pin.volts_per_unit:.4g} V/({pin.units})"
+        if "*" in pin.units
+        else f"{pin.volts_per_unit:.4g} V/{pin.units}"
+    )
 
 
 def input_pins_cell(circuit: Circuit) -> Cell:
@@ -86,10 +90,21 @@ def power_cell(circuit: Circuit, package: str, caps: tuple[str, str], sections: 
     x_pin = (box.xmin + box.xmax) / 2
     plus, minus = POWER_PINS[sections]
     items: list[Item] = [PackageBox(package, part.value, box, (x_pin, box.ymax), (x_pin, box.ymin))]
-    for net, cap, y_rail, y_pin, number in ((VCC, caps[0], -1.3, box.ymax, plus), (VEE, caps[1], -5.7, box.ymin, minus)):
+    for net, cap, y_rail, y_pin, number in (
+        (VCC, caps[0], -1.3, box.ymax, plus),
+        (VEE, caps[1], -5.7, box.ymin, minus),
+    ):
         items.append(NetLabel(net, (x_tip, y_rail), label_width(net), body_left=True))
         b.wire(net, (x_tip, y_rail), (x_pin, y_rail), (x_pin, y_pin))
-        items.append(Text(f"{'V+' if net == VCC else 'V-'} {number}", (x_pin + 0.15, (y_rail + y_pin) / 2), "left", "center", 7.5))
+        items.append(
+            Text(
+                f"{'V+' if net == VCC else 'V-'} {number}",
+                (x_pin + 0.15, (y_rail + y_pin) / 2),
+                "left",
+                "center",
+                7.5,
+            )
+        )
         bottom = (x_cap, y_rail - 1.6)
         b.part(cap, (x_cap, y_rail), bottom)
         b.wire(GROUND, bottom, (x_cap, bottom[1] - 0.2))
