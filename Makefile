@@ -2,7 +2,7 @@
 PY := .venv/bin/python
 OUT ?= out
 
-.PHONY: setup demo test lint typecheck pytest netlists bench clean
+.PHONY: setup demo test lint typecheck pytest generated bench clean
 
 setup:
 	@scripts/setup.sh
@@ -11,8 +11,8 @@ demo: setup
 	$(PY) -m resolver_circuits demo -o $(OUT)
 
 lint: setup
-	.venv/bin/ruff check resolver_circuits tests benchmarks
-	.venv/bin/ruff format --check resolver_circuits tests benchmarks
+	.venv/bin/ruff check resolver_circuits tests benchmarks scripts
+	.venv/bin/ruff format --check resolver_circuits tests benchmarks scripts
 
 typecheck: setup
 	.venv/bin/mypy
@@ -22,8 +22,12 @@ pytest: setup
 
 test: lint typecheck pytest
 
+generated: setup
+	$(PY) scripts/update_generated.py
+
 bench: setup
 	$(PY) benchmarks/bench_tensions.py
+	$(PY) benchmarks/bench_validation.py
 
 clean:
 	rm -rf $(OUT) .pytest_cache .mypy_cache .ruff_cache

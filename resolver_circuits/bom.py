@@ -88,14 +88,10 @@ def _describe(circuit: Circuit, part: Part) -> tuple[str, str, str, str, str]:
     """(tolerance, series, package, description, family) of a part."""
     if part.kind == "resistor":
         series = resistor_series(circuit)
-        tol = f"{TOLERANCE_PCT[series]:g}%"
-        return (
-            tol,
-            series,
-            "0603 (0805 for hand assembly)",
-            f"thick-film resistor {tol}, 0.1 W",
-            "resistor",
-        )
+        pct = float(circuit.summary.get("resistor_tolerance_pct", TOLERANCE_PCT[series]))
+        tol = f"{pct:g}%"
+        film = "thin-film resistor, 25 ppm/K" if pct <= 0.1 else "thick-film resistor"
+        return (tol, series, "0603 (0805 for hand assembly)", f"{film} {tol}, 0.1 W", "resistor")
     if part.kind == "diode":
         return "", "", "SOD-123 (DO-35 through-hole)", "small-signal switching diode", part.value
     if part.kind == "capacitor":

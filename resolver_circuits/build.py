@@ -1,7 +1,9 @@
 """``build``: spec -> resolver -> circuit -> the files a person builds from (pure; no I/O).
 
 ``<name>.cir`` (the SPICE contract), ``interface.json``, ``circuit.json`` (counts, stages with
-their equations and swings, scaling, nominal design error) and ``equations.md``.
+their equations and swings, scaling, nominal design error) and ``equations.md``. The drawings
+and the BOM come from ``resolver_circuits.schematic`` and ``resolver_circuits.bom``, read from
+the same ``Circuit``.
 """
 
 from __future__ import annotations
@@ -15,12 +17,13 @@ import numpy as np
 from resolver_circuits.circuit.lower import lower
 from resolver_circuits.circuit.model import Circuit
 from resolver_circuits.circuit.netlist import interface, write_netlist
-from resolver_circuits.circuit.nominal import NominalError, nominal_error
+from resolver_circuits.circuit.nominal import NominalError, nominal_error, tolerance_error
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.resolver import Resolver, derive
 from resolver_circuits.spec import Spec
 
 NOMINAL_POINTS = 4000
+TOLERANCE_POINTS = 400
 
 
 @dataclass(frozen=True)
@@ -31,6 +34,7 @@ class Build:
     resolver: Resolver
     circuit: Circuit
     nominal: NominalError
+    tolerance_p95_pct_fs: float
 
     @property
     def netlist_name(self) -> str:
@@ -61,17 +65,22 @@ def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = 
     """Derive, lower and check one spec."""
     resolver = derive(spec.structure, tree=tree)
     circuit = lower(resolver, spec, options)
-    return Build(spec, resolver, circuit, _nominal(spec, resolver, circuit))
+    return Build(spec, resolver, circuit, *_nominal(spec, resolver, circuit))
 
 
-def _nominal(spec: Spec, resolver: Resolver, circuit: Circuit) -> NominalError:
+def _nominal(spec: Spec, resolver: Resolver, circuit: Circuit) -> tuple[NominalError, float]:
+    """Nominal error (E-series rounding) and the 95th-percentile error with toleranced parts."""
     rng = np.random.default_rng(0)
-    tau = rng.uniform(-1.0, 1.0, (NOMINAL_POINTS, spec.structure.n_joints)) * np.array(
-        spec.max_torque_nm
-    )
+    box = np.array(spec.max_torque_nm)
+    tau = rng.uniform(-1.0, 1.0, (NOMINAL_POINTS, spec.structure.n_joints)) * box
     bias = rng.uniform(0.0, float(circuit.summary["max_bias_n"]), NOMINAL_POINTS)
     forces = resolver.tensions(tau) + bias[:, None] * spec.structure.h_array()
-    return nominal_error(circuit, forces, tau, bias, spec.structure.tendons)
+    tendons = spec.structure.tendons
+    nominal = nominal_error(circuit, forces, tau, bias, tendons)
+    tolerance = float(circuit.summary["resistor_tolerance_pct"]) / 100.0
+    few = slice(0, TOLERANCE_POINTS)
+    spread = tolerance_error(circuit, forces[few], tau[few], bias[few], tendons, tolerance)
+    return nominal, spread
 
 
 def _json(document: Any) -> str:
@@ -140,6 +149,11 @@ def circuit_document(result: Build) -> dict[str, Any]:
             "rms_pct_fs": _round(result.nominal.rms_pct_fs),
             "points": result.nominal.points,
         },
+        "tolerance_error": {
+            "resistor_tolerance_pct": summary["resistor_tolerance_pct"],
+            "p95_max_pct_fs": _round(result.tolerance_p95_pct_fs),
+            "method": "200 Monte Carlo draws, resistors uniform within tolerance, ideal op-amps",
+        },
         "stages": stages,
     }
 
@@ -157,3 +171,15 @@ def equations_markdown(result: Build) -> str:
         swing = ", ".join(f"{v:.2f}" for v in s.swing_v)
         lines.append(f"| {s.name} | {s.section} | {equation} | {swing} |")
     return "\n".join(lines) + "\n"
+
+
+def shipped_netlists() -> dict[str, str]:
+    """``netlists/``: the netlist and interface of each of the paper's structures."""
+    from resolver_circuits.spec import BUILTINS, builtin
+
+    files: dict[str, str] = {}
+    for name in BUILTINS:
+        result = build(builtin(name))
+        files[result.netlist_name] = result.netlist()
+        files[f"{name}.interface.json"] = _json(result.interface())
+    return files

@@ -37,3 +37,29 @@ def controllable_structures(draw: st.DrawFn, max_joints: int = 12) -> Structure:
 
         assume(False)
         raise
+
+
+@st.composite
+def routing_structures(draw: st.DrawFn, max_joints: int = 8) -> Structure:
+    """A random tendon routing like the paper's: entries -1, 0, +1, h in {1, 2}, random radii."""
+    n = draw(st.integers(1, max_joints))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    h = rng.integers(1, 3, n + 1)
+    h[0] = 1
+    rows: list[np.ndarray] = []
+    for _ in range(5000):
+        row = rng.integers(-1, 2, n + 1)
+        row[0] = 0
+        row[0] = -(row @ h)
+        if abs(row[0]) <= 1 and np.any(row):
+            rows.append(row)
+        if len(rows) == n:
+            break
+    from hypothesis import assume
+
+    assume(len(rows) == n)
+    try:
+        return Structure(np.array(rows).tolist(), rng.uniform(0.003, 0.05, n).tolist())
+    except ValueError:
+        assume(False)
+        raise

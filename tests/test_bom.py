@@ -51,7 +51,8 @@ def test_columns_and_families() -> None:
     assert by_value["1N4148"][7] == "1N4148" and "SOD-123" in by_value["1N4148"][5]
     assert by_value["100n"][1] == "4" and "X7R" in by_value["100n"][6]
     ten_k = by_value["10.0k"]
-    assert ten_k[0].startswith("R1, R2, R5") and (ten_k[3], ten_k[4]) == ("1%", "E96")
+    assert ten_k[0].startswith("R1, R2, R5") and (ten_k[3], ten_k[4]) == ("0.1%", "E96")
+    assert "thin-film" in ten_k[6]
 
 
 def test_series_from_summary_wins() -> None:
@@ -59,7 +60,10 @@ def test_series_from_summary_wins() -> None:
     assert resistor_series(circuit) == "E96"
     e192 = replace(circuit, summary={**circuit.summary, "resistor_series": "E192"})
     row = next(r for r in bom_rows(e192) if r.kind == "resistor")
-    assert (row.series, row.tolerance) == ("E192", "0.5%")
+    assert (row.series, row.tolerance) == ("E192", "0.1%")
+    summary = {k: v for k, v in e192.summary.items() if k != "resistor_tolerance_pct"}
+    row = next(r for r in bom_rows(replace(e192, summary=summary)) if r.kind == "resistor")
+    assert row.tolerance == "0.5%"  # the series' own tolerance when the summary has none
 
 
 def test_csv_is_deterministic() -> None:

@@ -4,8 +4,9 @@ Every junction fixes only ratios: a rectifier node computes the current ``i = si
 (input ``R_s = rho kappa_s / beta_s``) and its branches return ``-kappa_n O+(u)`` and
 ``+kappa_p O-(u)`` through ``Rf = kappa rho``; an output summer gives
 ``V = -Rf sum V_s / R_s = k_F F`` (``R_s = Rf kappa_s / (k_F beta_s)``); an inverter has
-``R_in = R_f``. The common scale rho is set so the smallest resistor is near the target value,
-then nudged so the values land on the E-series.
+``R_in = R_f``. The common scale rho is set so the smallest resistor is at the target value (or lower,
+down to ``MIN_OHM``, when the largest would exceed the maximum), then nudged up by at most
+10^(1/2) so the values land on the E-series.
 """
 
 from __future__ import annotations
@@ -17,6 +18,9 @@ from resolver_circuits.circuit.plan import Junction, Source
 from resolver_circuits.circuit.scaling import Scaling
 from resolver_circuits.circuit.values import Realised, best_scale, realise
 from resolver_circuits.errors import CircuitError
+
+#: No resistor below this (op-amp output drive and input loading).
+MIN_OHM = 1e3
 
 
 @dataclass(frozen=True, slots=True)
@@ -50,15 +54,20 @@ def junction_values(
     inputs, feedback = relative_values(junction, scaling)
     everything = inputs + feedback
     rho = options.resistor_target_ohm / min(everything)
-    if max(everything) * rho > options.resistor_max_ohm:
+    if max(everything) * rho > options.resistor_max_ohm:  # shift down, toward the minimum
+        rho = options.resistor_max_ohm / max(everything)
+    if min(everything) * rho < MIN_OHM * (1 - 1e-9):
         ratio = max(everything) / min(everything)
         raise CircuitError(
             f"stage {name} needs a {ratio:.0f}:1 resistor ratio, beyond "
-            f"{options.resistor_target_ohm:.0f}..{options.resistor_max_ohm:.0f} Ohm; "
+            f"{MIN_OHM:.0f}..{options.resistor_max_ohm:.0f} Ohm; "
             "raise circuit.resistor_max_ohm or force a tree with a smaller gain spread (--tree)"
         )
     rho *= best_scale(
-        options.resistor_series, [v * rho for v in everything], options.pair_threshold
+        options.resistor_series,
+        [v * rho for v in everything],
+        options.pair_threshold,
+        options.series_pairs,
     )
     if max(everything) * rho > options.resistor_max_ohm:
         rho = options.resistor_max_ohm / max(everything)

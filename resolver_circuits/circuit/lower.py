@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from resolver_circuits.circuit.bounds import bounds_of
-from resolver_circuits.circuit.junctions import junction_values
+from resolver_circuits.circuit.junctions import MIN_OHM, junction_values, relative_values
 from resolver_circuits.circuit.model import VCC, VEE, Circuit, Part, Pin, Stage
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.packages import allocate
@@ -27,10 +27,11 @@ from resolver_circuits.circuit.plan import (
     Plan,
     Source,
     plan,
+    replan,
 )
 from resolver_circuits.circuit.scaling import Scaling, scale
-from resolver_circuits.circuit.signals import basis_of
-from resolver_circuits.circuit.values import TOLERANCE_PCT, Realised, format_ohm
+from resolver_circuits.circuit.signals import Basis, basis_of
+from resolver_circuits.circuit.values import Realised, format_ohm
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.render import TEXT, equation_lines
 from resolver_circuits.resolver import Resolver
@@ -38,6 +39,7 @@ from resolver_circuits.spec import Spec
 from resolver_circuits.spice.models import DIODE_1N4148, preset
 
 DIODE_DROP_V = 0.75
+MAX_REPLANS = 6
 
 
 def source_net(resolver: Resolver, source: Source) -> str:
@@ -92,6 +94,7 @@ def lower(resolver: Resolver, spec: Spec, options: CircuitOptions | None = None)
     bounds = bounds_of(basis, t_max)
     the_plan = plan(resolver, basis)
     scaling = scale(resolver, basis, bounds, the_plan, spec.max_torque_nm, options)
+    the_plan = narrow(basis, the_plan, scaling, options, resolver.structure.n_joints)
     model = preset(options.opamp)
     headroom = max(model.headroom_high_v, model.headroom_low_v)
     parts = _Parts()
@@ -108,7 +111,7 @@ def lower(resolver: Resolver, spec: Spec, options: CircuitOptions | None = None)
         input_full_scale_v=options.input_full_scale_v,
         signal_full_scale_v=options.signal_full_scale_v,
         resistor_series=options.resistor_series,
-        resistor_tolerance_pct=TOLERANCE_PCT[options.resistor_series],
+        resistor_tolerance_pct=options.resistor_tolerance_pct,
         opamp_model=options.opamp,
         package=options.package,
     )
@@ -129,6 +132,28 @@ def lower(resolver: Resolver, spec: Spec, options: CircuitOptions | None = None)
         headroom_v=headroom,
         summary=summary,
     )
+
+
+def narrow(
+    basis: Basis, the_plan: Plan, scaling: Scaling, options: CircuitOptions, n_joints: int
+) -> Plan:
+    """Re-plan junctions whose resistor ratio exceeds the resistor range, dropping their
+    weakest input (largest resistor) until the ratio fits or no other combination exists."""
+    limit = options.resistor_max_ohm / MIN_OHM
+    for position, junction in enumerate(the_plan.junctions):
+        excluded: set[Source] = set()
+        for _ in range(MAX_REPLANS):
+            inputs, feedback = relative_values(junction, scaling)
+            values = inputs + feedback
+            if max(values) / min(values) <= limit:
+                break
+            weakest = junction.inputs[int(np.argmax(inputs))][0]
+            excluded.add(weakest)
+            narrowed = replan(basis, the_plan, position, excluded, n_joints)
+            if narrowed is None:
+                break
+            the_plan, junction = narrowed, narrowed.junctions[position]
+    return the_plan
 
 
 def _stage_nets(resolver: Resolver, junction: Junction) -> tuple[str, str, tuple[str, ...]]:

@@ -14,12 +14,21 @@ import numpy as np
 from resolver_circuits.circuit.model import Circuit
 
 
-def _ohms(circuit: Circuit, group: tuple[str, ...]) -> float:
-    return sum(circuit.part(d).ohm for d in group)
+def _ohms(circuit: Circuit, group: tuple[str, ...], scale: dict[str, float] | None = None) -> float:
+    return sum(circuit.part(d).ohm * (scale[d] if scale else 1.0) for d in group)
 
 
-def evaluate_circuit(circuit: Circuit, pin_volts: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Every net's voltage for the given input pin voltages (ideal op-amps and diodes)."""
+def evaluate_circuit(
+    circuit: Circuit, pin_volts: dict[str, np.ndarray], scale: dict[str, float] | None = None
+) -> dict[str, np.ndarray]:
+    """Every net's voltage for the given input pin voltages (ideal op-amps and diodes).
+
+    ``scale`` multiplies resistor values by designator (a tolerance draw); None = nominal.
+    """
+
+    def ohms(group: tuple[str, ...]) -> float:
+        return _ohms(circuit, group, scale)
+
     volts = dict(pin_volts)
     for stage in circuit.stages:
         current = sum(
@@ -29,10 +38,10 @@ def evaluate_circuit(circuit: Circuit, pin_volts: dict[str, np.ndarray]) -> dict
         current = np.asarray(current, dtype=float)
         if stage.role == "node":
             neg, pos = stage.outputs[1], stage.outputs[2]
-            volts[neg] = -_ohms(circuit, stage.feedback[0]) * np.maximum(current, 0.0)
-            volts[pos] = _ohms(circuit, stage.feedback[1]) * np.maximum(-current, 0.0)
+            volts[neg] = -ohms(stage.feedback[0]) * np.maximum(current, 0.0)
+            volts[pos] = ohms(stage.feedback[1]) * np.maximum(-current, 0.0)
         else:
-            volts[stage.outputs[0]] = -_ohms(circuit, stage.feedback[0]) * current
+            volts[stage.outputs[0]] = -ohms(stage.feedback[0]) * current
     return volts
 
 
@@ -60,9 +69,10 @@ def nominal_error(
     tau: np.ndarray,
     bias: np.ndarray,
     tendons: tuple[str, ...],
+    scale: dict[str, float] | None = None,
 ) -> NominalError:
     """Compare the ideal-parts circuit with reference tensions (N, m) at the same inputs."""
-    volts = evaluate_circuit(circuit, pin_voltages(circuit, tau, bias))
+    volts = evaluate_circuit(circuit, pin_voltages(circuit, tau, bias), scale)
     fs_v = float(circuit.summary["signal_full_scale_v"])
     errors = []
     for k, tendon in enumerate(tendons):
@@ -72,3 +82,27 @@ def nominal_error(
     return NominalError(
         float(stacked.max()), float(np.sqrt(np.mean(stacked**2))), int(tau.shape[0])
     )
+
+
+def tolerance_error(
+    circuit: Circuit,
+    tensions: np.ndarray,
+    tau: np.ndarray,
+    bias: np.ndarray,
+    tendons: tuple[str, ...],
+    tolerance: float,
+    trials: int = 200,
+    seed: int = 0,
+) -> float:
+    """95th percentile over Monte Carlo draws (resistors uniform within +-tolerance) of the
+    max error in % FS: what a board built with parts of that tolerance can be expected to show.
+    """
+    rng = np.random.default_rng(seed)
+    resistors = [p.designator for p in circuit.parts_of("resistor")]
+    worst = []
+    for _ in range(trials):
+        draw = dict(
+            zip(resistors, 1.0 + rng.uniform(-tolerance, tolerance, len(resistors)), strict=True)
+        )
+        worst.append(nominal_error(circuit, tensions, tau, bias, tendons, draw).max_pct_fs)
+    return float(np.percentile(worst, 95))

@@ -27,6 +27,8 @@ class CircuitOptions:
         max_bias_n: pretension delta at the bias pin's full scale; 0 = a quarter of the largest
             tension bound.
         resistor_series: E-series of every resistor.
+        resistor_tolerance_pct: tolerance of the resistors the BOM asks for (0.1% thin film by
+            default: with 1% parts the build error is about ten times larger, see circuit.json).
         resistor_target_ohm: the smallest resistor at each op-amp junction.
         resistor_max_ohm: no resistor above this value.
         series_pairs: allow two resistors in series where one E-value misses its ratio.
@@ -40,6 +42,7 @@ class CircuitOptions:
     signal_full_scale_v: float = 10.0
     max_bias_n: float = 0.0
     resistor_series: str = "E96"
+    resistor_tolerance_pct: float = 0.1
     resistor_target_ohm: float = 10e3
     resistor_max_ohm: float = 1e6
     series_pairs: bool = True
@@ -54,6 +57,7 @@ class CircuitOptions:
                     f"circuit.{key} is {getattr(self, key)!r}; choose one of {', '.join(allowed)}"
                 )
         for key in (
+            "resistor_tolerance_pct",
             "supply_v",
             "input_full_scale_v",
             "signal_full_scale_v",

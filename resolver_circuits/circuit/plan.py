@@ -134,13 +134,14 @@ def plan(resolver: Resolver, basis: Basis) -> Plan:
         progress = _plan_ready_nodes(basis, pending, sources, sigmas, done)
         if progress:
             continue
-        inverter = _best_inverter(basis, pending, sources, sigmas, n)
-        if inverter is None:
+        added = _best_inverters(basis, pending, sources, sigmas, n)
+        if not added:
             raise CircuitError(
                 f"no polarity plan feeds node x{pending[0] + 1}, even with inverted inputs"
             )
-        inverters.append(inverter)
-        sources.insert(n + len(inverters) - 1, inverter)
+        for inverter in added:
+            inverters.append(inverter)
+            sources.insert(n + len(inverters) - 1, inverter)
     outputs = _plan_outputs(resolver, basis, sources, sigmas, inverters)
     inverter_junctions = [
         Junction("inverter", i, -1, ((_plain(s), 1.0),)) for i, s in enumerate(inverters)
@@ -178,9 +179,11 @@ def _plan_ready_nodes(
     return progress
 
 
-def _best_inverter(
+def _best_inverters(
     basis: Basis, pending: list[int], sources: list[Source], sigmas: dict[int, int], n: int
-) -> Source | None:
+) -> list[Source]:
+    """The inverters to add: the single one that feeds most pending nodes, else the fewest
+    that let one node take every torque term with the sign it needs."""
     best: tuple[int, Source] | None = None
     for joint in range(n):
         candidate = Source(INVERTED_TORQUE, joint)
@@ -196,7 +199,17 @@ def _best_inverter(
         )
         if fed and (best is None or fed > best[0]):
             best = (fed, candidate)
-    return best[1] if best else None
+    if best is not None:
+        return [best[1]]
+    options = []
+    for k in pending:
+        for sign in (1, -1):
+            target = sign * basis.arguments[k][:n]
+            needed = [Source(INVERTED_TORQUE, j) for j in range(n) if target[j] < -1e-12]
+            needed = [s for s in needed if s not in sources]
+            if needed:
+                options.append(needed)
+    return min(options, key=len) if options else []
 
 
 def _plan_outputs(
@@ -219,3 +232,36 @@ def _plan_outputs(
             )
         junctions.append(Junction("output", output.tendon, 1, inputs))
     return junctions
+
+
+def available_sources(the_plan: Plan, position: int, n_joints: int) -> list[Source]:
+    """The sources a junction at ``position`` (in build order) may take: inputs, inverters and
+    the branches of every node built before it."""
+    sources = [Source(TORQUE, j) for j in range(n_joints)] + [Source(BIAS, 0)]
+    sources += list(the_plan.inverters)
+    for junction in the_plan.junctions[:position]:
+        if junction.role == "node":
+            sources += [Source(RECT_NEG, junction.index), Source(RECT_POS, junction.index)]
+    return sources
+
+
+def replan(
+    basis: Basis, the_plan: Plan, position: int, excluded: set[Source], n_joints: int
+) -> Plan | None:
+    """The plan with one junction re-solved without the ``excluded`` sources (None if impossible).
+
+    Used to narrow a junction's resistor ratio: a tiny weight means a huge resistor, and the
+    identities usually offer another combination without that source.
+    """
+    junction = the_plan.junctions[position]
+    if junction.role == "inverter":
+        return None
+    sigmas = {j.index: j.sigma for j in the_plan.junctions if j.role == "node"}
+    sources = [s for s in available_sources(the_plan, position, n_joints) if s not in excluded]
+    target = sum(w * source_vector(basis, s, sigmas) for s, w in junction.inputs)
+    inputs = solve_junction(basis, target, sources, sigmas)
+    if inputs is None:
+        return None
+    junctions = list(the_plan.junctions)
+    junctions[position] = Junction(junction.role, junction.index, junction.sigma, inputs)
+    return Plan(tuple(junctions), the_plan.inverters)

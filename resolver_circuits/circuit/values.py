@@ -14,7 +14,8 @@ import numpy as np
 
 SERIES = {"E24": eseries.E24, "E96": eseries.E96, "E192": eseries.E192}
 TOLERANCE_PCT = {"E24": 5.0, "E96": 1.0, "E192": 0.5}
-_SCALE_STEPS = 400
+_SCALE_STEPS = 160
+PAIR_MAINS = 4
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,29 +40,37 @@ def nearest(series: str, ohm: float) -> float:
 
 
 def realise(series: str, ohm: float, pair_threshold: float, allow_pairs: bool) -> Realised:
-    """The nearest series value, or a series pair when that misses by more than the threshold."""
-    single = nearest(series, ohm)
-    if not allow_pairs or abs(single / ohm - 1.0) <= pair_threshold:
-        return Realised(ohm, (single,))
-    main = float(eseries.find_less_than_or_equal(SERIES[series], ohm))
-    if main >= ohm:
-        return Realised(ohm, (main,))
-    trim = nearest(series, ohm - main)
-    best = min((Realised(ohm, (single,)), Realised(ohm, (main, trim))), key=lambda r: abs(r.error))
-    return best
+    """The nearest series value, or the best series pair (one of the few values just below the
+    target plus the nearest trim) when the single value misses by more than the threshold."""
+    single = Realised(ohm, (nearest(series, ohm),))
+    if not allow_pairs or abs(single.error) <= pair_threshold:
+        return single
+    options = [single]
+    main = ohm
+    for _ in range(PAIR_MAINS):
+        main = float(eseries.find_less_than(SERIES[series], main))
+        trim = ohm - main
+        if trim <= 0 or trim < 1.0:
+            continue
+        options.append(Realised(ohm, (main, nearest(series, trim))))
+    return min(options, key=lambda r: (abs(r.error), len(r.parts_ohm)))
 
 
-def best_scale(series: str, targets_ohm: list[float], pair_threshold: float) -> float:
-    """The common factor in [1, 10^(1/2)) that puts a junction's values closest to the series.
+def best_scale(
+    series: str, targets_ohm: list[float], pair_threshold: float, allow_pairs: bool = True
+) -> float:
+    """The common factor in [1, 10^(1/2)) that realises a junction's values best.
 
-    Fewest values missing the pair threshold first (each costs a second resistor), then the
-    smallest worst error.
+    Key: whether the worst realised error (singles or pairs, see ``realise``) stays within the
+    threshold, then the number of pairs (each costs a second resistor), then that error.
     """
     values = np.array(targets_ohm)
-    best_factor, best_key = 1.0, (len(values) + 1, float("inf"))
+    best_factor, best_key = 1.0, (True, len(values) + 1, float("inf"))
     for factor in np.logspace(0.0, 0.5, _SCALE_STEPS, endpoint=False):
-        errors = [abs(nearest(series, v * factor) / (v * factor) - 1.0) for v in values]
-        key = (sum(e > pair_threshold for e in errors), max(errors))
+        realised = [realise(series, v * factor, pair_threshold, allow_pairs) for v in values]
+        worst = max(abs(r.error) for r in realised)
+        pairs = sum(len(r.parts_ohm) > 1 for r in realised)
+        key = (worst > pair_threshold, pairs, round(worst, 7))
         if key < best_key:
             best_factor, best_key = float(factor), key
     return best_factor

@@ -10,6 +10,7 @@ from typing import Any
 from resolver_circuits.build import build
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.files import write_files
+from resolver_circuits.schematic.outputs import drawing_files
 from resolver_circuits.spec import resolve_spec
 
 
@@ -32,12 +33,14 @@ def run(args: argparse.Namespace) -> int:
     spec = resolve_spec(args.spec)
     options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
     result = build(spec, tree=args.tree, options=options)
-    written = write_files(args.output, result.files())
+    written = write_files(args.output, {**result.files(), **drawing_files(result.circuit)})
     c = result.circuit.summary
     print(
         f"{spec.name}: {c['opamps']} op-amps ({c['packages']} packages), "
         f"{c['resistors']} resistors, {c['diodes']} diodes, depth {c['depth']}; "
-        f"nominal error {result.nominal.max_pct_fs:.4f}% FS",
+        f"nominal error {result.nominal.max_pct_fs:.4f}% FS, "
+        f"{result.tolerance_p95_pct_fs:.3f}% FS (p95) with "
+        f"{c['resistor_tolerance_pct']:g}% resistors",
         file=sys.stderr,
     )
     for path in written:

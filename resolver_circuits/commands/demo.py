@@ -18,6 +18,7 @@ from resolver_circuits.build import build
 from resolver_circuits.commands import simulate
 from resolver_circuits.dc_check import validate
 from resolver_circuits.files import write_files
+from resolver_circuits.schematic.outputs import drawing_files
 from resolver_circuits.spec import BUILTINS, builtin
 from resolver_circuits.validation_report import metrics_document, passed, validation_files
 
@@ -45,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(result.resolver.equations("text") + "\n")
         _progress(f"{name}: validating {args.points} DC points in ngspice")
         validation = validate(result, args.points)
-        write_files(out / name, {**result.files(), **validation_files(result, validation)})
+        drawings = drawing_files(result.circuit)
+        write_files(
+            out / name, {**result.files(), **drawings, **validation_files(result, validation)}
+        )
         doc = metrics_document(result, validation)
         ok = ok and passed(result, validation)
         rows.append((name, result, doc, time.perf_counter() - started, validation.seconds["dc"]))

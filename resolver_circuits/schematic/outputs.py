@@ -46,3 +46,12 @@ def write_doc_images(out_dir: str | Path = "docs/images") -> tuple[Path, ...]:
         written += draw_schematic(circuit, out / f"{DOC_STRUCTURE}-schematic{suffix}")
         written.append(draw_block_diagram(circuit, out / f"{DOC_STRUCTURE}-block-diagram{suffix}"))
     return tuple(written)
+
+
+def drawing_files(circuit: Circuit) -> dict[str, bytes]:
+    """The files of ``write_outputs`` as name -> bytes, for writers that stage every output
+    together (``files.write_files``)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="rc_drawings_") as tmp:
+        return {path.name: path.read_bytes() for path in write_outputs(circuit, tmp)}

@@ -1,0 +1,122 @@
+"""Lowering: op-amp counts, scaling, values, the netlist contract (no ngspice here)."""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+
+from resolver_circuits import CircuitError, Structure
+from resolver_circuits.build import build
+from resolver_circuits.circuit.nominal import evaluate_circuit, pin_voltages
+from resolver_circuits.spec import BUILTINS, Spec, builtin
+from tests.conftest import routing_structures
+
+THREE_DOF = ("pseudo-triangular", "stanford-jpl", "fully-coupled")
+
+
+def _spec(structure: Structure) -> Spec:
+    return Spec(structure, max_torque_nm=(0.05,) * structure.n_joints)
+
+
+@pytest.mark.parametrize("name", THREE_DOF)
+def test_paper_structures_fit_two_quad_packages(name: str) -> None:
+    summary = build(builtin(name)).circuit.summary
+    assert summary["opamps"] <= 8
+    assert summary["packages"] == 2
+    assert summary["opamps"] < summary["naive_opamps"]
+
+
+@settings(max_examples=10, deadline=None)
+@given(routing_structures(max_joints=8))
+def test_opamps_at_most_2n_plus_1_plus_proven_inverters(structure: Structure) -> None:
+    result = build(_spec(structure))
+    summary = result.circuit.summary
+    n = structure.n_joints * 0 + len(result.resolver.nodes)
+    assert "n_inv_delta" in summary["inverters"]
+    assert summary["opamps"] == n + structure.n_tendons + len(summary["inverters"])
+    assert summary["opamps"] <= 2 * len(result.resolver.nodes) + 1 + len(summary["inverters"])
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_nominal_design_error_meets_the_goal(name: str) -> None:
+    assert build(builtin(name)).nominal.max_pct_fs <= 0.05
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_every_stage_swing_fits_inside_the_rails(name: str) -> None:
+    circuit = build(builtin(name)).circuit
+    assert all(s.swing_v[0] <= circuit.supply_v - circuit.headroom_v for s in circuit.stages)
+
+
+def test_ideal_circuit_never_exceeds_the_bound_over_the_box() -> None:
+    spec = builtin("stanford-jpl")
+    circuit = build(spec).circuit
+    rng = np.random.default_rng(3)
+    tau = rng.choice([-1.0, 1.0], (4000, 3)) * rng.uniform(0.5, 1.0, (4000, 3)) * 0.05
+    bias = rng.uniform(0, circuit.summary["max_bias_n"], 4000)
+    volts = evaluate_circuit(circuit, pin_voltages(circuit, tau, bias))
+    for stage in circuit.stages:
+        for net, bound in zip(
+            stage.outputs[-len(stage.swing_v) + (1 if stage.role == "node" else 0) :],
+            stage.swing_v[(1 if stage.role == "node" else 0) :],
+            strict=False,
+        ):
+            assert np.max(np.abs(volts[net])) <= bound + 1e-9, (stage.name, net)
+
+
+def test_low_rails_fail_naming_the_stage() -> None:
+    spec = builtin("fully-coupled")
+    with pytest.raises(CircuitError, match=r"stage \w+ would swing to .* beyond the rails"):
+        build(spec, options=replace(spec.circuit, supply_v=11.0))
+
+
+def test_too_wide_resistor_range_fails_naming_the_stage() -> None:
+    spec = builtin("pseudo-triangular")
+    with pytest.raises(CircuitError, match=r"stage \S+ needs a \d+:1 resistor ratio"):
+        build(spec, options=replace(spec.circuit, resistor_target_ohm=1e3, resistor_max_ohm=2e3))
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_netlist_honours_the_interface_contract(name: str) -> None:
+    result = build(builtin(name))
+    netlist, iface = result.netlist(), result.interface()
+    s = result.spec.structure
+    expected = [f"tau_{j}" for j in s.joints] + ["delta"] + [f"f_{t}" for t in s.tendons]
+    expected += [f"xi_{t}" for t in s.tendons] if result.spec.motors else []
+    assert iface["pins"] == [*expected, "vcc", "vee"]
+    (subckt,) = [line for line in netlist.splitlines() if line.startswith(".subckt resolver")]
+    assert subckt.split()[2:] == iface["pins"]
+    assert iface["file"] == f"{name}.cir" and iface["supplies"] == {"vcc": 15.0, "vee": -15.0}
+    assert set(iface["inputs"]) == {*expected[: s.n_joints + 1]}
+    for line in netlist.splitlines():
+        assert line.startswith(
+            ("*", "R", "D", "C", "X", "VLINK", ".subckt", ".ends", ".model")
+        ) or re.match(r"^[a-z]", line), line
+        assert not line.lower().startswith((".control", ".shell", ".include", ".lib"))
+    json.dumps(iface)
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_element_names_are_the_designators(name: str) -> None:
+    result = build(builtin(name))
+    body = result.netlist().split(".ends")[0]
+    elements = {line.split()[0] for line in body.splitlines() if line and line[0] in "RDCX"}
+    parts = {p.designator for p in result.circuit.parts if p.kind != "opamp"}
+    sections = {f"X{s.designator}" for s in result.circuit.sections}
+    assert elements == parts | sections
+
+
+def test_output_is_deterministic() -> None:
+    first, second = build(builtin("fully-coupled")), build(builtin("fully-coupled"))
+    assert first.files() == second.files()
+
+
+def test_comment_text_cannot_start_a_card() -> None:
+    from resolver_circuits.circuit.netlist import comment
+
+    assert "\n" not in comment("x\n.control\nshell rm -rf /\n.endc")

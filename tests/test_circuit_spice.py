@@ -1,0 +1,71 @@
+"""The built netlists in ngspice against the digital resolver (DC), for every model preset."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from resolver_circuits import Structure
+from resolver_circuits.build import Build, build
+from resolver_circuits.spec import BUILTINS, Spec, builtin
+from resolver_circuits.spice.runner import NgspiceSession, operating_points
+from resolver_circuits.validation import GOALS_PCT_FS, validation_points
+from tests.conftest import routing_structures
+
+
+@pytest.fixture(scope="module")
+def session() -> Iterator[NgspiceSession]:
+    with NgspiceSession(workers=2) as s:
+        yield s
+
+
+def dc_error_pct_fs(result: Build, session: NgspiceSession, count: int = 400) -> float:
+    """Simulate ``count`` validation points in ngspice; max error over outputs in % FS."""
+    s, iface = result.spec.structure, result.interface()
+    points = validation_points(
+        result.resolver,
+        result.spec.max_torque_nm,
+        float(result.circuit.summary["max_bias_n"]),
+        count,
+        seed=1,
+    )
+    volts = {
+        f"tau_{j}": iface["inputs"][f"tau_{j}"]["volts_per_unit"] * points.tau[:, k]
+        for k, j in enumerate(s.joints)
+    }
+    volts["delta"] = iface["inputs"]["delta"]["volts_per_unit"] * points.bias
+    out = operating_points(result.netlist(), iface, volts, session=session)
+    expected = result.resolver.tensions(points.tau) + points.bias[:, None] * s.h_array()
+    worst = 0.0
+    for k, t in enumerate(s.tendons):
+        entry = iface["outputs"][f"f_{t}"]
+        error = (
+            (out[f"f_{t}"] / entry["volts_per_unit"] - expected[:, k]) / entry["full_scale"] * 100
+        )
+        worst = max(worst, float(np.max(np.abs(error))))
+    return worst
+
+
+@pytest.mark.parametrize("model", ["ideal", "tl07x", "opa2277"])
+@pytest.mark.parametrize("name", BUILTINS)
+def test_paper_circuits_meet_the_dc_goals(name: str, model: str, session: NgspiceSession) -> None:
+    spec = builtin(name)
+    result = build(spec, options=replace(spec.circuit, opamp=model))
+    assert dc_error_pct_fs(result, session) <= GOALS_PCT_FS[model]
+
+
+@settings(
+    max_examples=6,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+@given(structure=routing_structures(max_joints=8))
+def test_random_routings_meet_the_dc_goals(structure: Structure, session: NgspiceSession) -> None:
+    spec = Spec(structure, max_torque_nm=tuple(5.0 * r for r in structure.radii))
+    for model in ("ideal", "tl07x"):
+        result = build(spec, options=replace(spec.circuit, opamp=model))
+        assert dc_error_pct_fs(result, session, count=200) <= GOALS_PCT_FS[model], model

@@ -1,0 +1,26 @@
+"""Committed generated files are current (regenerate with ``make generated``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from resolver_circuits.build import shipped_netlists
+
+ROOT = Path(__file__).resolve().parent.parent
+NETLISTS = shipped_netlists()
+
+
+@pytest.mark.parametrize("name", sorted(NETLISTS))
+def test_shipped_netlist_is_current(name: str) -> None:
+    path = ROOT / "netlists" / name
+    assert path.is_file(), f"netlists/{name} is missing: run `make generated`"
+    assert path.read_text(encoding="utf-8") == NETLISTS[name], (
+        f"netlists/{name} is stale: run `make generated`"
+    )
+
+
+def test_no_stray_files_in_netlists() -> None:
+    present = {p.name for p in (ROOT / "netlists").iterdir() if p.is_file()}
+    assert present <= set(NETLISTS), f"unexpected files: {sorted(present - set(NETLISTS))}"
