@@ -9,7 +9,7 @@ the same ``Circuit``.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -23,6 +23,10 @@ from resolver_circuits.resolver import Resolver, derive
 from resolver_circuits.spec import Spec
 
 NOMINAL_POINTS = 4000
+#: Largest nominal design error (E-series rounding, ideal parts) a build accepts before it
+#: tightens the value matching; half the ideal-model validation goal (0.01% FS).
+NOMINAL_BUDGET_PCT_FS = 0.005
+TIGHTENINGS = 4
 TOLERANCE_POINTS = 400
 
 
@@ -62,10 +66,20 @@ class Build:
 
 
 def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = None) -> Build:
-    """Derive, lower and check one spec."""
+    """Derive, lower and check one spec.
+
+    When E-series rounding alone would exceed ``NOMINAL_BUDGET_PCT_FS``, the value matching is
+    tightened (the series-pair threshold halved) and the circuit lowered again, a few times.
+    """
     resolver = derive(spec.structure, tree=tree)
-    circuit = lower(resolver, spec, options)
-    return Build(spec, resolver, circuit, *_nominal(spec, resolver, circuit))
+    options = options or spec.circuit
+    for _ in range(TIGHTENINGS):
+        circuit = lower(resolver, spec, options)
+        nominal, spread = _nominal(spec, resolver, circuit)
+        if nominal.max_pct_fs <= NOMINAL_BUDGET_PCT_FS or not options.series_pairs:
+            break
+        options = replace(options, pair_threshold=options.pair_threshold / 2)
+    return Build(spec, resolver, circuit, nominal, spread)
 
 
 def _nominal(spec: Spec, resolver: Resolver, circuit: Circuit) -> tuple[NominalError, float]:

@@ -1,4 +1,4 @@
-"""Saving matplotlib figures byte-for-byte reproducibly (fixed hash salt, text as paths, no date)."""
+"""Saving matplotlib figures reproducibly (fixed hash salt, text as paths, no date)."""
 
 from __future__ import annotations
 

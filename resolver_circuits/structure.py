@@ -192,7 +192,8 @@ def _read_names(names: Sequence[str] | None, count: int, kind: str, prefix: str)
     duplicates = sorted({x for x in names if folded.count(x.lower()) > 1})
     if duplicates:
         raise StructureError(
-            f"{kind} name {duplicates[0]!r} is used twice (names are compared ignoring case, as SPICE does); {kind} names must be unique"
+            f"{kind} name {duplicates[0]!r} is used twice (names are compared ignoring case, "
+            f"as SPICE does); {kind} names must be unique"
         )
     return tuple(names)
 

@@ -53,7 +53,8 @@ def passed(result: Build, validation: Validation) -> bool:
 
 
 def _errors(validation: Validation) -> np.ndarray:
-    return (validation.circuit_n - validation.reference_n) / validation.full_scale_n * 100.0
+    errors: np.ndarray = (validation.circuit_n - validation.reference_n) / validation.full_scale_n
+    return errors * 100.0
 
 
 def figures(result: Build, validation: Validation) -> dict[str, bytes]:
@@ -101,7 +102,8 @@ def report_markdown(result: Build, validation: Validation) -> str:
         f"# Validation of `{result.spec.name}` ({doc['model']} op-amps): {verdict}",
         "",
         f"{doc['points']} DC operating points in ngspice (box vertices, rectifier zero crossings, "
-        f"uniform random), compared with the digital resolver. Goal: max error <= {doc['goal_max_error_pct_fs']}% FS.",
+        "uniform random), compared with the digital resolver. "
+        f"Goal: max error <= {doc['goal_max_error_pct_fs']}% FS.",
         "",
         f"- max error {doc['max_abs_error_pct_fs']}% FS, RMS {doc['rms_error_pct_fs']}% FS "
         f"(nominal design error from E-series rounding: {doc['nominal_error_pct_fs']}% FS)",
@@ -109,7 +111,8 @@ def report_markdown(result: Build, validation: Validation) -> str:
         f"{doc['rail_limit_v']} V limit: {'CLIPPING' if doc['clipping'] else 'no clipping'}",
         f"- minimum tension {doc['min_tension_n']} N",
         "",
-        "| output | max error (% FS) | RMS error (% FS) | bandwidth (Hz) | settling to 0.1% FS (s) |",
+        "| output | max error (% FS) | RMS error (% FS) | bandwidth (Hz) "
+        "| settling to 0.1% FS (s) |",
         "|---|---|---|---|---|",
     ]
     for pin, row in doc["per_output"].items():

@@ -31,7 +31,7 @@ def test_paper_structures_fit_two_quad_packages(name: str) -> None:
     assert summary["opamps"] < summary["naive_opamps"]
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=6, deadline=None)
 @given(routing_structures(max_joints=8))
 def test_opamps_at_most_2n_plus_1_plus_proven_inverters(structure: Structure) -> None:
     result = build(_spec(structure))

@@ -4,9 +4,9 @@ Every junction fixes only ratios: a rectifier node computes the current ``i = si
 (input ``R_s = rho kappa_s / beta_s``) and its branches return ``-kappa_n O+(u)`` and
 ``+kappa_p O-(u)`` through ``Rf = kappa rho``; an output summer gives
 ``V = -Rf sum V_s / R_s = k_F F`` (``R_s = Rf kappa_s / (k_F beta_s)``); an inverter has
-``R_in = R_f``. The common scale rho is set so the smallest resistor is at the target value (or lower,
-down to ``MIN_OHM``, when the largest would exceed the maximum), then nudged up by at most
-10^(1/2) so the values land on the E-series.
+``R_in = R_f``. The common scale rho is set so the smallest resistor is at the target value
+(or lower, down to ``MIN_OHM``, when the largest would exceed the maximum), then nudged up by
+at most 10^(1/2) so the values land on the E-series.
 """
 
 from __future__ import annotations

@@ -258,7 +258,9 @@ def replan(
         return None
     sigmas = {j.index: j.sigma for j in the_plan.junctions if j.role == "node"}
     sources = [s for s in available_sources(the_plan, position, n_joints) if s not in excluded]
-    target = sum(w * source_vector(basis, s, sigmas) for s, w in junction.inputs)
+    target = np.zeros(basis.size)
+    for s, w in junction.inputs:
+        target += w * source_vector(basis, s, sigmas)
     inputs = solve_junction(basis, target, sources, sigmas)
     if inputs is None:
         return None

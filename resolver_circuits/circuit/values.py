@@ -61,16 +61,17 @@ def best_scale(
 ) -> float:
     """The common factor in [1, 10^(1/2)) that realises a junction's values best.
 
-    Key: whether the worst realised error (singles or pairs, see ``realise``) stays within the
-    threshold, then the number of pairs (each costs a second resistor), then that error.
+    Key: when the worst realised error (singles or pairs, see ``realise``) can stay within the
+    threshold, the fewest pairs (each costs a second resistor); otherwise the smallest error.
     """
     values = np.array(targets_ohm)
-    best_factor, best_key = 1.0, (True, len(values) + 1, float("inf"))
+    best_factor, best_key = 1.0, (2, 0.0, 0.0)
     for factor in np.logspace(0.0, 0.5, _SCALE_STEPS, endpoint=False):
         realised = [realise(series, v * factor, pair_threshold, allow_pairs) for v in values]
         worst = max(abs(r.error) for r in realised)
         pairs = sum(len(r.parts_ohm) > 1 for r in realised)
-        key = (worst > pair_threshold, pairs, round(worst, 7))
+        within = worst <= pair_threshold
+        key = (0, pairs, round(worst, 7)) if within else (1, round(worst, 7), pairs)
         if key < best_key:
             best_factor, best_key = float(factor), key
     return best_factor

@@ -77,23 +77,27 @@ def _table(
     rows: list[tuple[str, Any, dict[str, Any], float, float]], sim: dict[str, Any], plots: list[str]
 ) -> str:
     lines = [
-        "| structure | tree | op-amps (naive) | resistors | depth | DC max error (% FS) | goal | points | DC time (s) | total (s) |",
+        "| structure | tree | op-amps (naive) | resistors | depth | DC max error (% FS) | goal "
+        "| points | DC time (s) | total (s) |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, result, doc, total, dc in rows:
         c = result.circuit.summary
         lines.append(
-            f"| [{name}]({name}/report.md) | `{result.resolver.tree_text}` | {c['opamps']} ({c['naive_opamps']}) "
-            f"| {c['resistors']} | {c['depth']} | {doc['max_abs_error_pct_fs']} | {doc['goal_max_error_pct_fs']} "
+            f"| [{name}]({name}/report.md) | `{result.resolver.tree_text}` "
+            f"| {c['opamps']} ({c['naive_opamps']}) | {c['resistors']} | {c['depth']} "
+            f"| {doc['max_abs_error_pct_fs']} | {doc['goal_max_error_pct_fs']} "
             f"| {doc['points']} | {dc:.1f} | {total:.1f} |"
         )
     lines += [
         "",
-        f"Section 6 scenario (`simulate/`): final tracking error {sim['final_tracking_error_rad']:.3g} rad, "
+        "Section 6 scenario (`simulate/`): final tracking error "
+        f"{sim['final_tracking_error_rad']:.3g} rad, "
         f"min tension {sim['min_tension_with_pretension_N']:.3g} N with pretension "
         f"({sim['bias_n']:.3g} N) and {sim['min_tension_without_pretension_N']:.3g} N without, "
         f"peak motor torque {sim['peak_motor_torque_Nm'] * 1e3:.2f} mN*m, TL07x circuit error "
-        f"{sim['circuit_max_error_pct_fs']:.3g}% FS along the trajectory, {sim['runtime_s']['total']:.1f} s.",
+        f"{sim['circuit_max_error_pct_fs']:.3g}% FS along the trajectory, "
+        f"{sim['runtime_s']['total']:.1f} s.",
         "",
         "Plots: " + ", ".join(f"[{name}](simulate/{name})" for name in plots),
     ]

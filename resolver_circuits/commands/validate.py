@@ -1,4 +1,4 @@
-"""``resolver-circuits validate SPEC -o DIR``: the circuit in ngspice against the digital resolver."""
+"""``resolver-circuits validate SPEC -o DIR``: the circuit in ngspice against the resolver."""
 
 from __future__ import annotations
 
