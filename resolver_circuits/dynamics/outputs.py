@@ -1,36 +1,26 @@
 """Files of a ``simulate`` run: time-series CSV, ``summary.json``, the circuit-error figure.
 
-Text builders are pure (fixed float formatting, sorted JSON keys, no timestamps); the writers
-stage every file in a temporary folder next to the destination and move each into place with
-``os.replace`` only when all of them were written, so a failure leaves nothing partial.
+Text builders are pure (fixed float formatting, sorted JSON keys, no timestamps); the files
+are written together by ``files.write_files`` (all or nothing).
 """
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import shutil
-import tempfile
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import matplotlib
 import numpy as np
-from matplotlib.backends.backend_svg import FigureCanvasSVG
 from matplotlib.figure import Figure
 
 from resolver_circuits.dynamics.closed_loop import Trajectory
 from resolver_circuits.dynamics.experiment import Experiment
-from resolver_circuits.errors import ResolverCircuitsError
+from resolver_circuits.figures import svg_bytes
+from resolver_circuits.files import write_files
 from resolver_circuits.transient_check import TransientCheck
 
 RUN_STEMS = (("with_bias", "with-pretension"), ("without_bias", "without-pretension"))
-
-
-class OutputFolderError(ResolverCircuitsError, OSError):
-    """The output folder cannot be created or written."""
 
 
 def _number(value: float) -> str:
@@ -80,27 +70,6 @@ def plot_transient_errors(check: TransientCheck, title: str) -> Figure:
     return fig
 
 
-def _save_svg(fig: Figure, path: Path) -> None:
-    with matplotlib.rc_context({"svg.hashsalt": "resolver-circuits", "svg.fonttype": "path"}):
-        FigureCanvasSVG(fig)
-        fig.savefig(path, format="svg", metadata={"Date": None})
-
-
-@contextlib.contextmanager
-def _staging(out_dir: Path) -> Iterator[Path]:
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(prefix=".simulate-", dir=out_dir))
-    except OSError as exc:
-        raise OutputFolderError(
-            f"cannot create output folder {str(out_dir)!r}: {exc.strerror}"
-        ) from exc
-    try:
-        yield stage
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
-
-
 def write_outputs(
     out_dir: str | Path,
     experiment: Experiment,
@@ -114,35 +83,18 @@ def write_outputs(
         The written paths, sorted.
 
     Raises:
-        OutputFolderError: the folder cannot be created or a file cannot be written.
+        OutputError: the folder cannot be created or a file cannot be written.
     """
     from resolver_circuits.dynamics import plots
 
-    out = Path(out_dir)
     name = experiment.scenario_name
-    writers: list[tuple[str, Callable[[Path], Any]]] = [
-        (f"{name}-{stem}.csv", _text(trajectory_csv(getattr(experiment, attr), tendons)))
+    files: dict[str, str | bytes] = {
+        f"{name}-{stem}.csv": trajectory_csv(getattr(experiment, attr), tendons)
         for attr, stem in RUN_STEMS
-    ]
-    writers.append(("summary.json", _text(summary_json(summary))))
+    }
+    files["summary.json"] = summary_json(summary)
+    files.update(plots.figure_files(experiment))
     if check is not None:
         fig = plot_transient_errors(check, f"{name}: circuit vs digital resolver")
-        writers.append((f"{name}-circuit-error.svg", lambda p: _save_svg(fig, p)))
-    with _staging(out) as stage:
-        try:
-            staged = [p.name for p in plots.write_figures(experiment, stage)]
-            for filename, write in writers:
-                write(stage / filename)
-            staged += [filename for filename, _ in writers]
-            for filename in staged:
-                os.replace(stage / filename, out / filename)
-        except OSError as exc:
-            raise OutputFolderError(f"cannot write into {str(out)!r}: {exc}") from exc
-    return sorted(out / filename for filename in staged)
-
-
-def _text(text: str) -> Callable[[Path], None]:
-    def write(path: Path) -> None:
-        path.write_text(text, encoding="utf-8")
-
-    return write
+        files[f"{name}-circuit-error.svg"] = svg_bytes(fig)
+    return sorted(write_files(out_dir, files))

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
 from matplotlib.axes import Axes
-from matplotlib.backends.backend_svg import FigureCanvasSVG
 from matplotlib.figure import Figure
 
 from resolver_circuits.dynamics.closed_loop import Trajectory
 from resolver_circuits.dynamics.experiment import Experiment
+from resolver_circuits.figures import svg_bytes
+from resolver_circuits.files import write_files
 
 FIGSIZE_IN = (8.0, 6.0)
 
@@ -83,20 +83,18 @@ def plot_joints(experiment: Experiment) -> Figure:
     return fig
 
 
-def write_figures(experiment: Experiment, out_dir: str | Path) -> list[Path]:
-    """Write the three figures as deterministic SVG files; returns their paths."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+def figure_files(experiment: Experiment) -> dict[str, bytes]:
+    """The three figures as deterministic SVG, by file name."""
     figures = {
         "motor-torques": plot_motor_torques(experiment),
         "tendon-forces": plot_tendon_forces(experiment),
         "joints": plot_joints(experiment),
     }
-    paths = []
-    with matplotlib.rc_context({"svg.hashsalt": "resolver-circuits", "svg.fonttype": "path"}):
-        for stem, fig in figures.items():
-            path = out / f"{experiment.scenario_name}-{stem}.svg"
-            FigureCanvasSVG(fig)
-            fig.savefig(path, format="svg", metadata={"Date": None})
-            paths.append(path)
-    return paths
+    return {
+        f"{experiment.scenario_name}-{stem}.svg": svg_bytes(fig) for stem, fig in figures.items()
+    }
+
+
+def write_figures(experiment: Experiment, out_dir: str | Path) -> list[Path]:
+    """Write the three figures as deterministic SVG files; returns their paths."""
+    return write_files(out_dir, figure_files(experiment))
