@@ -24,3 +24,12 @@ def test_shipped_netlist_is_current(name: str) -> None:
 def test_no_stray_files_in_netlists() -> None:
     present = {p.name for p in (ROOT / "netlists").iterdir() if p.is_file()}
     assert present <= set(NETLISTS), f"unexpected files: {sorted(present - set(NETLISTS))}"
+
+
+def test_dynamics_figures_in_docs_are_current(tmp_path: Path) -> None:
+    from resolver_circuits.cli import main
+
+    assert main(["simulate", "paper-3dof", "-o", str(tmp_path), "--model", "tl07x"]) == 0
+    for svg in sorted(tmp_path.glob("*.svg")):
+        committed = ROOT / "docs" / "images" / svg.name
+        assert committed.read_bytes() == svg.read_bytes(), f"{svg.name} is stale: make generated"
