@@ -14,6 +14,7 @@ from resolver_circuits.spice.runner import NgspiceSession, bandwidths, operating
 from resolver_circuits.validation import DcMetrics, Points, dc_metrics, validation_points
 
 SETTLE_FRACTION_FS = 1e-3
+BANDWIDTH_POINTS = 4
 
 
 @dataclass(frozen=True)
@@ -110,17 +111,28 @@ def _operating_levels(
 def _bandwidth(
     netlist: str, iface: dict[str, Any], joints: tuple[str, ...], session: NgspiceSession
 ) -> dict[str, float]:
-    """Smallest -3 dB frequency of each tendon output over the torque inputs, at a generic point."""
-    fraction = np.random.default_rng(1).uniform(-0.8, 0.8, len(joints))
-    levels = _operating_levels(iface, joints, fraction)
+    """Smallest -3 dB frequency of each tendon output over the torque inputs, at generic
+    operating points (a few are tried: at one point an output may be held at zero)."""
+    rng = np.random.default_rng(1)
+    outputs = [p for p in iface["outputs"] if p.startswith("f_")]
     found: dict[str, float] = {}
-    for joint in joints:
-        corners = bandwidths(
-            netlist, iface, levels, f"tau_{joint}", f_start_hz=10.0, f_stop_hz=1e8, session=session
-        )
-        for pin, hz in corners.items():
-            if pin.startswith("f_") and math.isfinite(hz):
-                found[pin] = min(found.get(pin, math.inf), hz)
+    for _ in range(BANDWIDTH_POINTS):
+        levels = _operating_levels(iface, joints, rng.uniform(-0.8, 0.8, len(joints)))
+        for joint in joints:
+            corners = bandwidths(
+                netlist,
+                iface,
+                levels,
+                f"tau_{joint}",
+                f_start_hz=10.0,
+                f_stop_hz=1e8,
+                session=session,
+            )
+            for pin in outputs:
+                if math.isfinite(corners[pin]):
+                    found[pin] = min(found.get(pin, math.inf), corners[pin])
+        if len(found) == len(outputs):
+            break
     return found
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -120,3 +121,20 @@ def test_comment_text_cannot_start_a_card() -> None:
     from resolver_circuits.circuit.netlist import comment
 
     assert "\n" not in comment("x\n.control\nshell rm -rf /\n.endc")
+
+
+def test_missing_ngspice_is_one_line_with_the_install_command(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from resolver_circuits.cli import main
+
+    monkeypatch.setenv("NGSPICE_LIBRARY_PATH", "/nonexistent/libngspice.so.0")
+    status = main(["validate", "one-dof", "-o", f"{tmp_path}/out", "--points", "10", "--dc-only"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 2
+    assert (
+        err[-1].startswith("resolver-circuits: error:")
+        and "apt-get install ngspice libngspice0" in err[-1]
+    )
+    assert "Traceback" not in "\n".join(err)
+    assert not (tmp_path / "out").exists()
