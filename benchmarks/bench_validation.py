@@ -40,10 +40,10 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=10_000)
     args = parser.parse_args()
     print(
-        "| structure | model | points | validation wall time (s) | per point (ms) "
-        "| one .op per point (ms) | speed-up | goal <= 10 s |"
+        "| structure | model | points | max error (% FS) | validation wall time (s) "
+        "| per point (ms) | one .op per point (ms) | speed-up | goal <= 10 s |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name in STRUCTURES:
         for model in ("tl07x", "ideal", "opa2277"):
             spec = builtin(name)
@@ -55,7 +55,8 @@ def main() -> None:
             base = baseline_seconds_per_point(name, model)
             met = "met" if wall * 10_000 / args.points <= 10.0 else "MISSED"
             print(
-                f"| {name} | {model} | {validation.metrics.points} | {wall:.2f} | "
+                f"| {name} | {model} | {validation.metrics.points} "
+                f"| {validation.metrics.max_abs_error_pct_fs:.4f} | {wall:.2f} | "
                 f"{per_point * 1e3:.3f} | {base * 1e3:.2f} | {base / per_point:.0f}x | {met} |"
             )
 
