@@ -15,7 +15,8 @@ import time
 from dataclasses import replace
 
 from resolver_circuits.build import build
-from resolver_circuits.dc_check import _pin_inputs, validate
+from resolver_circuits.circuit.nominal import pin_voltages
+from resolver_circuits.dc_check import validate
 from resolver_circuits.spec import builtin
 from resolver_circuits.spice.runner import operating_points
 from resolver_circuits.validation import validation_points
@@ -29,7 +30,7 @@ def baseline_seconds_per_point(name: str, model: str, count: int = 200) -> float
     result = build(spec, options=replace(spec.circuit, opamp=model))
     iface = result.interface()
     points = validation_points(result.resolver, spec.max_torque_nm, 1.0, count, seed=9)
-    volts = _pin_inputs(iface, spec.structure.joints, points.tau, points.bias)
+    volts = pin_voltages(result.circuit, points.tau, points.bias)
     started = time.perf_counter()
     operating_points(result.netlist(), iface, volts, workers=1, chunk_size=1)
     return (time.perf_counter() - started) / count

@@ -10,6 +10,7 @@ import numpy as np
 
 from resolver_circuits.build import Build
 from resolver_circuits.circuit.netlist import interface, probe_nets, write_netlist
+from resolver_circuits.circuit.nominal import pin_voltages
 from resolver_circuits.spice.runner import NgspiceSession, bandwidths, operating_points, transient
 from resolver_circuits.validation import DcMetrics, Points, dc_metrics, validation_points
 
@@ -31,17 +32,6 @@ class Validation:
     seconds: dict[str, float]
 
 
-def _pin_inputs(
-    iface: dict[str, Any], joints: tuple[str, ...], tau: np.ndarray, bias: np.ndarray
-) -> dict[str, np.ndarray]:
-    volts = {
-        f"tau_{j}": iface["inputs"][f"tau_{j}"]["volts_per_unit"] * tau[:, k]
-        for k, j in enumerate(joints)
-    }
-    volts["delta"] = iface["inputs"]["delta"]["volts_per_unit"] * bias
-    return volts
-
-
 def validate(
     result: Build, count: int = 10_000, seed: int = 0, dynamics: bool = True
 ) -> Validation:
@@ -61,7 +51,7 @@ def validate(
     started = time.perf_counter()
     with NgspiceSession(workers=2, timeout_s=600.0) as session:
         out = operating_points(
-            netlist, iface, _pin_inputs(iface, s.joints, points.tau, points.bias), session=session
+            netlist, iface, pin_voltages(circuit, points.tau, points.bias), session=session
         )
         dc_seconds = time.perf_counter() - started
         bandwidth, settling = ({}, {})
