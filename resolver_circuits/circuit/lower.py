@@ -38,6 +38,7 @@ from resolver_circuits.resolver import Resolver
 from resolver_circuits.spec import Spec
 from resolver_circuits.spice.models import DIODE_1N4148, preset
 
+EquationLines = tuple[list[tuple[str, str]], list[tuple[str, str]]]
 DIODE_DROP_V = 0.75
 MAX_REPLANS = 6
 
@@ -98,8 +99,12 @@ def lower(resolver: Resolver, spec: Spec, options: CircuitOptions | None = None)
     model = preset(options.opamp)
     headroom = max(model.headroom_high_v, model.headroom_low_v)
     parts = _Parts()
+    lines = equation_lines(resolver, TEXT, inline=False)
     stages = [
-        _stage(resolver, junction, scaling, options, parts, the_plan)
+        replace(
+            _stage(resolver, junction, scaling, options, parts, the_plan),
+            equation=_equation(resolver, junction, lines),
+        )
         for junction in the_plan.junctions
     ]
     _check_swing(stages, options.supply_v, headroom)
@@ -207,14 +212,15 @@ def _stage(
         sources=sources,
         feedback=feedback,
         diodes=diodes,
-        equation=_equation(resolver, junction),
+        equation="",
         swing_v=_swing(junction, scaling, options),
         level=_level(junction, the_plan),
     )
 
 
-def _equation(resolver: Resolver, junction: Junction) -> str:
-    nodes, outputs = equation_lines(resolver, TEXT, inline=False)
+def _equation(resolver: Resolver, junction: Junction, lines: EquationLines) -> str:
+    """What the junction's op-amp computes, in the resolver's notation."""
+    nodes, outputs = lines
     if junction.role == "node":
         name, expr = nodes[junction.index]
         u = name if junction.sigma == 1 else f"-{name}"
