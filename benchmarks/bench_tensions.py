@@ -24,6 +24,7 @@ import numpy as np
 
 from resolver_circuits import Structure, builtin, derive
 from resolver_circuits.reference import lp_tensions, minimal_tensions
+from resolver_circuits.samples import controllable_matrix
 
 PAPER_3DOF = ("pseudo-triangular", "stanford-jpl", "fully-coupled")
 GOAL_LP_RATIO = 1000.0
@@ -46,18 +47,7 @@ def random_structure(n: int, seed: int, integer: bool) -> Structure:
     for attempt in range(200):
         rng = np.random.default_rng(seed + 7919 * attempt)
         radii = rng.uniform(0.003, 0.05, n).tolist()
-        if integer:
-            h = rng.integers(1, 4, n + 1)
-            h[rng.integers(n + 1)] = 1
-            pivot = int(np.flatnonzero(h == 1)[0])
-            rows = rng.integers(-2, 3, (n, n + 1))
-            rows[:, pivot] = 0
-            rows[:, pivot] = -(rows @ h)
-            matrix: list[list[int]] | list[list[float]] = rows.tolist()
-        else:
-            h_real = rng.uniform(0.2, 1.0, n + 1)
-            raw = rng.normal(size=(n, n + 1))
-            matrix = (raw - np.outer(raw @ h_real, h_real) / (h_real @ h_real)).tolist()
+        matrix = controllable_matrix(rng, n, integer)
         try:
             return Structure(matrix, radii, name=f"random-{n}")
         except ValueError:

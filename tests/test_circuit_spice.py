@@ -10,6 +10,7 @@ import pytest
 
 from resolver_circuits import Structure
 from resolver_circuits.build import Build, build
+from resolver_circuits.samples import routing_matrix
 from resolver_circuits.spec import BUILTINS, Spec, builtin
 from resolver_circuits.spice.runner import NgspiceSession, operating_points
 from resolver_circuits.validation import GOALS_PCT_FS, validation_points
@@ -60,17 +61,11 @@ def _draw(seed: int, n: int) -> Structure:
     """A deterministic random routing like the paper's (as tests.conftest.routing_structures)."""
     rng = np.random.default_rng(seed)
     while True:
-        h = rng.integers(1, 3, n + 1)
-        h[0] = 1
-        rows: list[np.ndarray] = []
-        while len(rows) < n:
-            row = rng.integers(-1, 2, n + 1)
-            row[0] = 0
-            row[0] = -(row @ h)
-            if abs(row[0]) <= 1 and np.any(row):
-                rows.append(row)
+        rows = routing_matrix(rng, n)
+        if rows is None:
+            continue
         try:
-            return Structure(np.array(rows).tolist(), rng.uniform(0.003, 0.05, n).tolist())
+            return Structure(rows, rng.uniform(0.003, 0.05, n).tolist())
         except ValueError:
             continue
 
