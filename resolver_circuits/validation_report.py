@@ -61,16 +61,15 @@ def figures(result: Build, validation: Validation) -> dict[str, bytes]:
     """The three figures of the report, as SVG bytes."""
     tendons = result.spec.structure.tendons
     errors = _errors(validation)
-    fig = Figure(figsize=(7.0, 5.0))
-    ax = fig.subplots()
+    fig = Figure(figsize=(7.0, 7.0))
+    ax, ex = fig.subplots(2, 1, sharex=True)
     for k, t in enumerate(tendons):
         ax.plot(validation.reference_n[:, k], validation.circuit_n[:, k], ".", ms=2, label=f"f_{t}")
-    ax.set(
-        xlabel="digital resolver tension (N)",
-        ylabel="circuit tension (N)",
-        title="Circuit against the digital resolver",
-    )
+        ex.plot(validation.reference_n[:, k], errors[:, k], ".", ms=2)
+    ax.set(ylabel="circuit tension (N)", title="Circuit against the digital resolver")
     ax.legend(markerscale=4)
+    ex.set(xlabel="digital resolver tension (N)", ylabel="circuit - digital (% FS)")
+    ex.axhline(0.0, color="0.5", lw=0.8)
     hist = Figure(figsize=(7.0, 4.0))
     hx = hist.subplots()
     hx.hist(errors.ravel(), bins=80, color="tab:blue")

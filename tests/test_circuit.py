@@ -138,3 +138,19 @@ def test_missing_ngspice_is_one_line_with_the_install_command(
     )
     assert "Traceback" not in "\n".join(err)
     assert not (tmp_path / "out").exists()
+
+
+def test_validate_writes_metrics_and_report(tmp_path: Path) -> None:
+    from resolver_circuits.cli import main
+
+    out = tmp_path / "v"
+    assert main(["validate", "one-dof", "-o", str(out), "--points", "300"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    for key in ("max_abs_error_pct_fs", "rms_error_pct_fs", "points", "opamps", "clipping"):
+        assert key in metrics
+    assert metrics["points"] >= 300 and metrics["opamps"] == 4 and metrics["clipping"] is False
+    assert metrics["max_abs_error_pct_fs"] <= metrics["goal_max_error_pct_fs"]
+    assert set(metrics["bandwidth_hz"]) == {"f_f1", "f_f2"}
+    report = (out / "report.md").read_text()
+    assert "PASSED" in report and "circuit-vs-reference.svg" in report
+    assert (out / "one-dof.cir").is_file() and (out / "error-map.svg").is_file()
