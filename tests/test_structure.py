@@ -99,3 +99,27 @@ def test_bad_names_and_radii(kwargs: dict[str, object], message: str) -> None:
 
 def test_structure_error_is_a_value_error() -> None:
     assert issubclass(StructureError, ValueError)
+
+
+def test_every_signal_type_is_handled_by_every_consumer() -> None:
+    """Evaluation, rendering and the circuit basis each cover every IR signal class."""
+    from resolver_circuits import derive
+    from resolver_circuits.circuit.signals import basis_of
+    from resolver_circuits.evaluate import _dense
+    from resolver_circuits.ir import SIGNAL_TYPES, BiasInput, Polarity, Rectified, Term, TorqueInput
+    from resolver_circuits.render import _term_json
+
+    resolver = derive(Structure([[-1, 1, 0], [1, 1, -2]]))
+    examples = {
+        TorqueInput: TorqueInput(0),
+        BiasInput: BiasInput(),
+        Rectified: Rectified(0, Polarity.MINUS),
+    }
+    assert set(examples) == set(SIGNAL_TYPES)
+    basis = basis_of(resolver)
+    for signal in examples.values():
+        term = (Term(Fraction(1, 2), signal),)
+        assert np.any(basis.of_terms(term)), signal
+        assert "coefficient" in _term_json(term[0], resolver)
+        if not isinstance(signal, BiasInput):  # the bias is a separate column, not a state
+            assert np.any(_dense(term, 2, 2 + 2 * len(resolver.nodes))), signal
