@@ -87,10 +87,17 @@ class EquationFinder:
         return tuple(self.zero + (1 if i in subset else 0) for i in range(self.structure.n_joints))
 
     def orient(self, rows: Vector) -> Equation:
-        """Scale c to the paper's form (primitive integers, or max |c| = 1), last row positive."""
+        """Scale c to the paper's form (primitive integers for paper-style structures, else
+        max |c| = 1, exact where the structure is), last row positive."""
         scale = max(abs(float(x)) for x in rows)
         used = tuple(i for i, x in enumerate(rows) if not is_zero(x, scale))
-        factor: Scalar = _primitive_factor(rows) if self.structure.exact else 1.0 / scale
+        factor: Scalar
+        if self.structure.paper_style:
+            factor = _primitive_factor(rows)
+        elif self.structure.exact:
+            factor = 1 / max(abs(Fraction(x)) for x in rows)
+        else:
+            factor = 1.0 / scale
         if rows[used[-1]] < 0:
             factor = -factor
         rows = tuple(x * factor if i in used else self.zero for i, x in enumerate(rows))

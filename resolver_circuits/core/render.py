@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from resolver_circuits.core.ir import BiasInput, Node, Polarity, Rectified, Term, TorqueInput
 from resolver_circuits.core.linalg import Scalar
-from resolver_circuits.core.numbers import format_scalar, to_json_number
+from resolver_circuits.core.numbers import format_decimal, format_scalar, to_json_number
 
 if TYPE_CHECKING:
     from resolver_circuits.core.resolver import Resolver
@@ -63,6 +63,7 @@ class Style:
     """How one output format spells the atoms."""
 
     torque: Callable[[str], str]
+    bare_torque: Callable[[str], str]
     node: Callable[[int], str]
     absolute: Callable[[str], str]
     group: Callable[[str], str]
@@ -70,10 +71,12 @@ class Style:
     delta: str
     fraction: Callable[[int, int, str], str]
     times: str
+    decimal: Callable[[str], str]
 
 
 TEXT = Style(
     torque=lambda j: f"tau_{j}/r_{j}",
+    bare_torque=lambda j: f"tau_{j}",
     node=lambda k: f"x{k + 1}",
     absolute=lambda x: f"|{x}|",
     group=lambda x: x if x.isidentifier() else f"({x})",
@@ -81,9 +84,11 @@ TEXT = Style(
     delta="delta",
     fraction=lambda p, q, atom: (f"{p}*" if p != 1 else "") + atom + (f"/{q}" if q != 1 else ""),
     times="*",
+    decimal=lambda text: text,
 )
 LATEX = Style(
     torque=lambda j: rf"\tau_{{{j}}}/r_{{{j}}}",
+    bare_torque=lambda j: rf"\tau_{{{j}}}",
     node=lambda k: f"x_{{{k + 1}}}",
     absolute=lambda x: rf"\left|{x}\right|",
     group=lambda x: (
@@ -97,16 +102,29 @@ LATEX = Style(
         else (rf"\tfrac{{{p}}}{{{q}}}\," + atom if q != 1 else f"{p}\\," + atom)
     ),
     times=r"\,",
+    decimal=lambda text: _latex_decimal(text),
 )
 
 
-def format_sum(items: Sequence[tuple[Scalar, str]], style: Style) -> str:
-    """``a - b/2 + 3*c/4`` from (coefficient, atom) pairs; ``0`` when empty."""
+def _latex_decimal(text: str) -> str:
+    """``1.2e-05`` as ``1.2\times10^{-5}``; plain decimals unchanged."""
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    return rf"{mantissa}\times10^{{{int(exponent)}}}"
+
+
+def format_sum(items: Sequence[tuple[Scalar, str]], style: Style, decimal: bool = False) -> str:
+    """``a - b/2 + 3*c/4`` from (coefficient, atom) pairs; ``0`` when empty. With ``decimal``
+    (real-valued structures) coefficients print as decimals: ``a - 0.5*b + 0.75*c``."""
     parts: list[str] = []
     for coefficient, atom in items:
         negative = coefficient < 0
         magnitude = -coefficient if negative else coefficient
-        if isinstance(magnitude, Fraction):
+        if decimal:
+            digits = format_decimal(magnitude)
+            text = atom if digits == "1" else f"{style.decimal(digits)}{style.times}{atom}"
+        elif isinstance(magnitude, Fraction):
             text = style.fraction(magnitude.numerator, magnitude.denominator, atom)
         else:
             text = (
@@ -119,24 +137,32 @@ def format_sum(items: Sequence[tuple[Scalar, str]], style: Style) -> str:
     return " ".join(parts) if parts else "0"
 
 
+def _same(a: Scalar, b: Scalar) -> bool:
+    """Equal for fractions; equal to round-off for floats."""
+    if isinstance(a, Fraction) and isinstance(b, Fraction):
+        return a == b
+    return abs(float(a) - float(b)) <= 1e-9 * max(abs(float(a)), abs(float(b)))
+
+
 def _argument_items(
     node: Node, resolver: Resolver, style: Style, names: list[str]
 ) -> list[tuple[Scalar, str]]:
     """The node's argument as the circuit computes it, with O+/O- pairs folded into |x| or x."""
     joints = resolver.structure.joints
+    torque = style.bare_torque if _unit_radii(resolver) else style.torque
     torques: list[tuple[Scalar, str]] = []
     items: list[tuple[Scalar, str]] = []
     pairs: dict[int, dict[Polarity, Scalar]] = {}
     for term in node.argument:
         if isinstance(term.signal, TorqueInput):
-            torques.append((term.coefficient, style.torque(joints[term.signal.joint])))
+            torques.append((term.coefficient, torque(joints[term.signal.joint])))
         elif isinstance(term.signal, Rectified):
             pairs.setdefault(term.signal.node, {})[term.signal.polarity] = term.coefficient
     for k, pair in sorted(pairs.items()):
         plus, minus = pair.get(Polarity.PLUS, 0), pair.get(Polarity.MINUS, 0)
-        if plus == minus:
+        if _same(plus, minus):
             items.append((plus, style.absolute(names[k])))
-        elif plus == -minus:
+        elif _same(plus, -minus):
             items.append((plus, style.group(names[k])))
         else:
             items += [
@@ -148,11 +174,22 @@ def _argument_items(
     return sorted(torques, key=lambda i: i[0] < 0) + sorted(items, key=lambda i: i[0] < 0)
 
 
+def decimal_style(resolver: Resolver) -> bool:
+    """Whether the resolver's coefficients print as decimals (a real-valued structure)."""
+    return not resolver.structure.paper_style
+
+
+def _unit_radii(resolver: Resolver) -> bool:
+    """All radii 1 (the matrix holds moment arms in metres): t_j is tau_j itself."""
+    return all(r == 1.0 for r in resolver.structure.radii)
+
+
 def _node_names(resolver: Resolver, style: Style, inline: bool) -> list[str]:
     """Each node's argument as it appears inside O+/O-/|.|: a name, or the expression itself."""
     names: list[str] = []
     for node in resolver.nodes:
-        expression = format_sum(_argument_items(node, resolver, style, names), style)
+        items = _argument_items(node, resolver, style, names)
+        expression = format_sum(items, style, decimal_style(resolver))
         names.append(expression if inline else style.node(node.index))
     return names
 
@@ -176,17 +213,24 @@ def equation_lines(
 ) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
     """(name, expression) pairs for node arguments (empty when inline) and tendon forces."""
     names = _node_names(resolver, style, inline)
+    decimal = decimal_style(resolver)
     nodes = (
         []
         if inline
         else [
-            (names[n.index], format_sum(_argument_items(n, resolver, style, names), style))
+            (
+                names[n.index],
+                format_sum(_argument_items(n, resolver, style, names), style, decimal),
+            )
             for n in resolver.nodes
         ]
     )
     tendons = resolver.structure.tendons
     outputs = [
-        (tendons[o.tendon], format_sum(_output_items(resolver, o.terms, style, names), style))
+        (
+            tendons[o.tendon],
+            format_sum(_output_items(resolver, o.terms, style, names), style, decimal),
+        )
         for o in resolver.outputs
     ]
     return nodes, outputs
@@ -226,7 +270,7 @@ def _markdown(resolver: Resolver, inline: bool) -> str:
         f"### {s.name}",
         "",
         f"Tree `{resolver.tree_text}`; pretension direction h = "
-        f"[{', '.join(format_scalar(x) for x in s.h)}].",
+        f"[{', '.join(format_scalar(x, decimal_style(resolver)) for x in s.h)}].",
         "",
     ]
     lines += [f"- ${name} = {expr}$" for name, expr in nodes]
@@ -254,7 +298,7 @@ def _term_json(term: Term, resolver: Resolver) -> dict[str, Any]:
         source = {"rectifier": signal.polarity.value, "node": signal.node + 1}
     else:
         source = {"bias": "delta"}
-    return {"coefficient": to_json_number(term.coefficient), **source}
+    return {"coefficient": to_json_number(term.coefficient, decimal_style(resolver)), **source}
 
 
 def to_json(resolver: Resolver) -> str:
@@ -262,6 +306,11 @@ def to_json(resolver: Resolver) -> str:
     s = resolver.structure
     nodes = []
     expressions = equation_lines(resolver, TEXT, False)[0]
+    decimal = decimal_style(resolver)
+
+    def number(x: Scalar) -> int | float | str:
+        return to_json_number(x, decimal)
+
     for node in resolver.nodes:
         nodes.append(
             {
@@ -270,15 +319,11 @@ def to_json(resolver: Resolver) -> str:
                 "high": [s.tendons[j] for j in node.high],
                 "equation": {
                     "weights": {
-                        s.tendons[j]: to_json_number(w)
-                        for j, w in enumerate(node.weights)
-                        if w != 0
+                        s.tendons[j]: number(w) for j, w in enumerate(node.weights) if w != 0
                     },
-                    "rows": {
-                        s.joints[i]: to_json_number(c) for i, c in enumerate(node.rows) if c != 0
-                    },
+                    "rows": {s.joints[i]: number(c) for i, c in enumerate(node.rows) if c != 0},
                 },
-                "gain": to_json_number(node.gain),
+                "gain": number(node.gain),
                 "argument": [_term_json(t, resolver) for t in node.argument],
                 "expression": expressions[node.index][1],
             }
@@ -287,7 +332,7 @@ def to_json(resolver: Resolver) -> str:
         "name": s.name,
         "joints": list(s.joints),
         "tendons": list(s.tendons),
-        "h": [to_json_number(x) for x in s.h],
+        "h": [number(x) for x in s.h],
         "tree": resolver.tree_text,
         "cost": {
             "torque_terms": resolver.cost.torque_terms,

@@ -26,6 +26,12 @@ MAX_JOINTS = 40
 NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 STRUCTURE_NAME_PATTERN = re.compile(r"[a-z0-9_-]+\Z")
 _MAX_DENOMINATOR = 1000
+#: Largest denominator of a "small rational" entry: structures of such entries (the paper's
+#: -1/0/+1, halves, quarters) print their equations in the paper's exact style.
+PAPER_DENOMINATOR = 12
+#: Entries are moment arms in metres or small integers; beyond this range a value is a typo.
+MAX_ENTRY = 1e6
+MIN_ENTRY = 1e-6
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,6 +103,18 @@ class Structure:
         """True when the matrix holds only rationals (the paper's -1/0/+1 structures)."""
         return is_exact(self.matrix)
 
+    @property
+    def paper_style(self) -> bool:
+        """True when every entry is an integer or a small rational (denominator at most
+        ``PAPER_DENOMINATOR``): node equations are then scaled to primitive integer row
+        combinations and print as the paper's fractions; otherwise (moment arms, measured
+        reals) they are scaled to unit largest row weight and print as decimals."""
+        return self.exact and all(
+            isinstance(x, Fraction) and x.denominator <= PAPER_DENOMINATOR
+            for row in self.matrix
+            for x in row
+        )
+
     def as_array(self) -> np.ndarray:
         """B^T as a float array of shape (n, m)."""
         return np.array([[float(x) for x in row] for row in self.matrix])
@@ -121,6 +139,19 @@ def _read_number(value: object, where: str) -> Scalar:
         raise StructureError(f"{where} is {real}; every entry must be finite")
     short = Fraction(real).limit_denominator(_MAX_DENOMINATOR)
     return short if float(short) == real else real
+
+
+def _entry(value: object, where: str) -> Scalar:
+    """A matrix entry: a number whose magnitude, if nonzero, is within the supported range."""
+    number = _read_number(value, where)
+    magnitude = abs(number)
+    if magnitude != 0 and not MIN_ENTRY <= magnitude <= MAX_ENTRY:
+        shown = f"{float(magnitude):g}" if magnitude < 1e308 else "above 1e308"
+        raise StructureError(
+            f"{where} is {shown} in magnitude; nonzero entries must lie within "
+            f"{MIN_ENTRY:g}..{MAX_ENTRY:g} (moment arms in metres, or small integers with radii)"
+        )
+    return number
 
 
 def _read_matrix(matrix: Sequence[Sequence[object]]) -> Matrix:
@@ -149,8 +180,7 @@ def _read_matrix(matrix: Sequence[Sequence[object]]) -> Matrix:
             f"structure is {n} x {m}; {n} joints need {n + 1} tendon columns (n x (n+1))"
         )
     values = [
-        [_read_number(x, f"structure[{i}][{j}]") for j, x in enumerate(r)]
-        for i, r in enumerate(rows)
+        [_entry(x, f"structure[{i}][{j}]") for j, x in enumerate(r)] for i, r in enumerate(rows)
     ]
     if not is_exact(values):
         values = [[float(x) for x in r] for r in values]
