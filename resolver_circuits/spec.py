@@ -19,8 +19,8 @@ from resolver_circuits.core.motors import Motors
 from resolver_circuits.core.structure import Structure
 from resolver_circuits.errors import SpecError
 
-REQUIRED = ("name", "structure", "radii", "max_torque")
-OPTIONAL = ("joints", "tendons", "motors", "circuit")
+REQUIRED = ("name", "structure", "max_torque")
+OPTIONAL = ("radii", "joints", "tendons", "motors", "circuit")
 MOTOR_KEYS = (
     "spool_radius_m",
     "gear_ratio",
@@ -94,7 +94,7 @@ def parse_spec(text: str, source: str = "spec") -> Spec:
     if not isinstance(name, str):
         raise SpecError(f'{source}: name must be a string like "fully-coupled"')
     try:
-        radii = table["radii"]
+        radii = table.get("radii")  # default 1: the entries are moment arms in metres
         if isinstance(radii, int | float) and not isinstance(radii, bool):
             radii = [radii] * (
                 len(table["structure"]) if isinstance(table["structure"], list) else 1

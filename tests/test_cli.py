@@ -128,7 +128,15 @@ def _rows(n: int) -> str:
 
 BAD_SPECS = {
     "broken TOML": ('name = "pair\n', ["invalid TOML"]),
-    "missing key": (GOOD.replace("radii = [0.01, 0.02]\n", ""), ["missing key 'radii'"]),
+    "missing key": (GOOD.replace("max_torque = [0.05, 0.05]\n", ""), ["missing key 'max_torque'"]),
+    "entry too large": (
+        GOOD.replace("[-1, -1, 1]]", "[-1, 1e300, 1]]"),
+        ["structure[1][1] is 1e+300 in magnitude", "within 1e-06..1e+06"],
+    ),
+    "huge integer entry": (
+        GOOD.replace("[-1, -1, 1]]", f"[-1, {10**400}, 1]]"),
+        ["structure[1][1] is above 1e308 in magnitude"],
+    ),
     "misspelled key": (GOOD.replace("max_torque", "max_torqe"), ["'max_torqe'", "'max_torque'?"]),
     "too few columns": (
         GOOD.replace("[[-1, 1, 0], [-1, -1, 1]]", "[[-1, 1], [-1, -1]]"),
@@ -269,3 +277,13 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
         main(["derive", "one-dof", "--format", "html"])
     assert caught.value.code == 2
     assert "invalid choice: 'html'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("points", ["0", "-5"])
+def test_validate_needs_a_positive_point_count(
+    points: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out_dir = tmp_path / "out"
+    status, out, err = run(["validate", "one-dof", "-o", str(out_dir), "--points", points], capsys)
+    assert_one_line_error(status, out, err, [f"--points is {points}", "at least 1"])
+    assert not out_dir.exists()

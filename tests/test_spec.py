@@ -5,6 +5,7 @@ from __future__ import annotations
 from fractions import Fraction
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from resolver_circuits import (
@@ -12,6 +13,7 @@ from resolver_circuits import (
     Structure,
     StructureError,
     builtin,
+    derive,
     load_spec,
     resolve_spec,
 )
@@ -55,6 +57,16 @@ def test_default_names() -> None:
     )
     assert spec.structure.joints == ("q1", "q2")
     assert spec.structure.tendons == ("f1", "f2", "f3")
+
+
+def test_radii_default_to_one_so_entries_are_moment_arms() -> None:
+    spec = parse_spec('name = "arms"\nstructure = [[-0.012, 0.009]]\nmax_torque = 0.5')
+    assert spec.structure.radii == (1.0,)
+    assert not spec.structure.paper_style
+    # t = tau / r = tau: the resolver's forces produce the torque through the moment arms.
+    forces = derive(spec.structure).tensions([0.3])
+    np.testing.assert_allclose(spec.structure.as_array() @ forces, [0.3], rtol=1e-12)
+    assert forces.min() == 0.0
 
 
 def test_max_torque_scalar_broadcasts() -> None:
@@ -123,7 +135,7 @@ def _error(text: str) -> str:
     ("text", "expected"),
     [
         (ONE_DOF + "\n[circuit", "invalid TOML"),
-        (ONE_DOF.replace("radii = [0.02]\n", ""), "missing key 'radii'"),
+        (ONE_DOF.replace("max_torque = [0.5]\n", ""), "missing key 'max_torque'"),
         (ONE_DOF + "radius = 1\n", "did you mean 'radii'?"),
         (ONE_DOF + "colour = 1\n", "known keys: name, structure"),
         (ONE_DOF.replace('name = "pair"', "name = 3"), "name must be a string"),

@@ -10,6 +10,7 @@ from typing import Any
 
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.files import write_files
+from resolver_circuits.errors import InputError
 from resolver_circuits.hardware.bundle import build
 from resolver_circuits.parts.opamps import OPAMP_NAMES
 from resolver_circuits.spec import resolve_spec
@@ -32,6 +33,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.points < 1:
+        raise InputError(f"--points is {args.points}; give the number of DC points, at least 1")
     spec = resolve_spec(args.spec)
     options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
     result = build(spec, tree=args.tree, options=options)
@@ -40,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
-    validation = validate(result, max(args.points, 1), args.seed, dynamics=not args.dc_only)
+    validation = validate(result, args.points, args.seed, dynamics=not args.dc_only)
     files = {**result.files(), **validation_files(result, validation)}
     files["timing.json"] = (
         json.dumps({k: round(v, 3) for k, v in validation.seconds.items()}) + "\n"
