@@ -94,7 +94,7 @@ def parse_spec(text: str, source: str = "spec") -> Spec:
     if not isinstance(name, str):
         raise SpecError(f'{source}: name must be a string like "fully-coupled"')
     try:
-        radii = table.get("radii")  # default 1: the entries are moment arms in metres
+        radii: Any = table.get("radii")  # default 1: the entries are moment arms in metres
         if isinstance(radii, int | float) and not isinstance(radii, bool):
             radii = [radii] * (
                 len(table["structure"]) if isinstance(table["structure"], list) else 1

@@ -14,6 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from resolver_circuits.circuit.signals import Basis
+from resolver_circuits.circuit.sources import PLAIN, Source, SourceKind
+
+_NEG_BRANCHES = (SourceKind.RECT_NEG, SourceKind.INVERTED_RECT_NEG, SourceKind.HALF_NEG)
+_POS_BRANCHES = (SourceKind.RECT_POS, SourceKind.INVERTED_RECT_POS, SourceKind.HALF_POS)
 
 
 @dataclass(frozen=True)
@@ -28,6 +32,20 @@ class Bounds:
     def abs_max(self) -> np.ndarray:
         peaks: np.ndarray = np.maximum(self.x_max, -self.x_min)
         return peaks
+
+    def peak(self, source: Source, max_bias_n: float = 1.0) -> float:
+        """Bound of |signal| over the box for a junction's source (not a force pin)."""
+        kind = PLAIN.get(source.kind, source.kind)
+        if kind is SourceKind.TORQUE:
+            return float(self.t_max[source.index])
+        if kind is SourceKind.BIAS:
+            return max_bias_n
+        high, low = float(self.x_max[source.index]), float(-self.x_min[source.index])
+        if source.kind in _NEG_BRANCHES:  # O+(s x): the largest s x
+            return high if source.sign > 0 else low
+        if source.kind in _POS_BRANCHES:  # O-(s x): the largest -s x
+            return low if source.sign > 0 else high
+        return max(high, low)  # s x and |x|
 
     def upper(self, vector: np.ndarray, bias_max: float = 0.0) -> float:
         """An upper bound of ``vector . coordinates`` over the box and 0 <= delta <= bias_max."""

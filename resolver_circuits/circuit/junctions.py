@@ -1,23 +1,31 @@
 """Resistor values of each summing junction, from the plan's weights and the scaling.
 
-Every junction fixes only ratios: a rectifier node computes the current ``i = sigma x / rho``
-(input ``R_s = rho kappa_s / beta_s``) and its branches return ``-kappa_n O+(u)`` and
-``+kappa_p O-(u)`` through ``Rf = kappa rho``; an output summer gives
-``V = -Rf sum V_s / R_s = k_F F`` (``R_s = Rf kappa_s / (k_F beta_s)``); an inverter has
-``R_in = R_f``. The common scale rho is set so the smallest resistor is at the target value
-(or lower, down to ``MIN_OHM``, when the largest would exceed the maximum), then nudged up by
-at most 10^(1/2) so the values land on the E-series.
+Every junction fixes only ratios. A source s of scale ``kappa_s`` (V per N) entering with
+weight ``beta_s`` needs ``R_s = rho kappa_s / beta_s``; each driven signal o of scale
+``kappa_o`` needs the feedback ``R_o = rho kappa_o``: a rectifier then returns
+``-kappa_n O+(u)`` and ``+kappa_p O-(u)``, a summer ``-kappa_o sum(beta_s s)``, and an
+inverter has ``R_in = R_f``. The common scale rho puts the smallest resistor at the target
+value (or lower, down to ``MIN_OHM``, when the largest would exceed the maximum), then nudges
+it up by at most 10^(1/2) so the values land on the E-series. A resistance still above the
+maximum becomes a T-network.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from resolver_circuits.circuit.model import Role
 from resolver_circuits.circuit.options import CircuitOptions
-from resolver_circuits.circuit.plan import Junction, Source
+from resolver_circuits.circuit.plan import Junction
 from resolver_circuits.circuit.scaling import Scaling
-from resolver_circuits.circuit.values import Realised, best_scale, realise
+from resolver_circuits.circuit.sources import Source
+from resolver_circuits.circuit.values import (
+    Realised,
+    TNetwork,
+    best_scale,
+    format_ohm,
+    realise,
+    t_network,
+)
 from resolver_circuits.errors import CircuitError
 
 #: No resistor below this (op-amp output drive and input loading).
@@ -26,59 +34,82 @@ MIN_OHM = 1e3
 
 @dataclass(frozen=True, slots=True)
 class JunctionValues:
-    """Realised input resistors (one per plan input) and feedback resistors (per branch)."""
+    """Realised input resistors (one per plan input) and feedback resistors (per output)."""
 
-    inputs: tuple[tuple[Source, Realised], ...]
+    inputs: tuple[tuple[Source, Realised | TNetwork], ...]
     feedback: tuple[Realised, ...]
+
+    @property
+    def t_networks(self) -> tuple[tuple[Source, TNetwork], ...]:
+        return tuple((s, r) for s, r in self.inputs if isinstance(r, TNetwork))
 
 
 def relative_values(junction: Junction, scaling: Scaling) -> tuple[list[float], list[float]]:
     """Input and feedback resistances up to one common factor."""
-    kappa = [scaling.volts_per_newton(s) for s, _ in junction.inputs]
-    betas = [w for _, w in junction.inputs]
-    if junction.role is Role.NODE:
-        inputs = [k / b for k, b in zip(kappa, betas, strict=True)]
-        return inputs, list(scaling.branch_v_per_n[junction.index])
-    if junction.role is Role.OUTPUT:
-        return [k / (scaling.force_v_per_n * b) for k, b in zip(kappa, betas, strict=True)], [1.0]
-    return [1.0], [1.0]
+    inputs = [scaling.volts_per_newton(s) / w for s, w in junction.inputs]
+    return inputs, [scaling.volts_per_newton(o) for o in junction.outputs]
+
+
+def spread(junction: Junction, scaling: Scaling) -> float:
+    """Largest over smallest resistance the junction needs."""
+    inputs, feedback = relative_values(junction, scaling)
+    values = inputs + feedback
+    return max(values) / min(values)
 
 
 def junction_values(
-    junction: Junction, scaling: Scaling, options: CircuitOptions, name: str
+    junction: Junction, scaling: Scaling, options: CircuitOptions
 ) -> JunctionValues:
     """Realise one junction's resistors (see the module docstring).
 
     Raises:
-        CircuitError: the ratios span more than the allowed resistor range.
+        CircuitError: a resistance is beyond even a T-network's reach; names the stage.
     """
     inputs, feedback = relative_values(junction, scaling)
     everything = inputs + feedback
+    r_max = options.resistor_max_ohm
     rho = options.resistor_target_ohm / min(everything)
-    if max(everything) * rho > options.resistor_max_ohm:  # shift down, toward the minimum
-        rho = options.resistor_max_ohm / max(everything)
-    if min(everything) * rho < MIN_OHM * (1 - 1e-9):
-        ratio = max(everything) / min(everything)
-        raise CircuitError(
-            f"stage {name} needs a {ratio:.0f}:1 resistor ratio, beyond "
-            f"{MIN_OHM:.0f}..{options.resistor_max_ohm:.0f} Ohm; "
-            "raise circuit.resistor_max_ohm or force a tree with a smaller gain spread (--tree)"
-        )
+    if max(everything) * rho > r_max:  # shift down, toward the minimum
+        rho = max(r_max / max(everything), MIN_OHM / min(everything))
+    plain = [v for v in everything if v * rho <= r_max * (1 + 1e-9)]
     rho *= best_scale(
         options.resistor_series,
-        [v * rho for v in everything],
+        [v * rho for v in plain],
         options.pair_threshold,
         options.series_pairs,
     )
-    if max(everything) * rho > options.resistor_max_ohm:
-        rho = options.resistor_max_ohm / max(everything)
+    if max(plain) * rho > r_max:
+        rho = r_max / max(plain)
+
+    if max(feedback) * rho > r_max * (1 + 1e-9):
+        raise CircuitError(
+            f"stage {junction.name} needs a {max(everything) / min(everything):.0f}:1 resistor "
+            f"ratio, beyond {MIN_OHM:.0f}..{r_max:.0f} Ohm (its feedback resistor would be "
+            f"{format_ohm(max(feedback) * rho)}); raise circuit.resistor_max_ohm or force "
+            "another tree (--tree)"
+        )
 
     def make(value: float) -> Realised:
         return realise(
             options.resistor_series, value * rho, options.pair_threshold, options.series_pairs
         )
 
+    def make_input(value: float) -> Realised | TNetwork:
+        if value * rho <= r_max * (1 + 1e-9):
+            return make(value)
+        network = t_network(
+            options.resistor_series, value * rho, r_max, MIN_OHM, options.pair_threshold
+        )
+        if network is None:
+            ratio = max(everything) / min(everything)
+            raise CircuitError(
+                f"stage {junction.name} needs a {ratio:.0f}:1 resistor ratio, beyond "
+                f"{MIN_OHM:.0f}..{r_max:.0f} Ohm even with a T-network; "
+                "raise circuit.resistor_max_ohm or force another tree (--tree)"
+            )
+        return network
+
     return JunctionValues(
-        tuple((s, make(v)) for (s, _), v in zip(junction.inputs, inputs, strict=True)),
+        tuple((s, make_input(v)) for (s, _), v in zip(junction.inputs, inputs, strict=True)),
         tuple(make(v) for v in feedback),
     )

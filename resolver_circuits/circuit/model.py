@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
+from functools import cached_property
 
 from resolver_circuits.circuit.interface import Interface
 from resolver_circuits.circuit.options import CircuitOptions
@@ -23,7 +24,59 @@ class Role(enum.Enum):
     OUTPUT = "output"
     """An inverting summer whose output is a tendon force."""
     INVERTER = "inverter"
-    """A unity-gain inverter of an input pin."""
+    """A unity-gain inverter of a signal (an input pin or a rectifier branch)."""
+    SUMMER = "summer"
+    """An inverting summer of internal signals (the literal lowering's node-argument summers
+    and absolute-value stages)."""
+
+
+class Lowering(enum.Enum):
+    """How the resolver's equations become op-amp stages."""
+
+    FOLDED = "folded"
+    """The default: one rectifier op-amp per tree node, |x| formed inside summing junctions."""
+    DIRECT = "direct"
+    """The equations as written: a summer per node argument, a precision rectifier per O+ and
+    per O-, a full-wave absolute-value stage per |x|."""
+
+
+class Technique(enum.Enum):
+    """How a junction whose coefficients span more than the resistor range was built."""
+
+    REPLANNED = "replanned"
+    """Re-solved without its weakest input, from other signals."""
+    SCALED = "scaled"
+    """Signals it reads or drives run below full scale, chosen jointly across the circuit."""
+    T_NETWORK = "t-network"
+    """A tiny weight realised as a T-network input, R_eq = R1 + R2 + R1 R2 / R3."""
+    DROPPED = "dropped"
+    """A term whose worst-case effect on every output is negligible was left out."""
+
+
+@dataclass(frozen=True, slots=True)
+class TechniqueUse:
+    """One use of a technique at one stage, with what it did (for circuit.json)."""
+
+    stage: str
+    technique: Technique
+    detail: str
+
+
+@dataclass(frozen=True, slots=True)
+class DroppedTerm:
+    """A term left out of a junction, with the bound of its effect on the tendon outputs.
+
+    Attributes:
+        stage: the stage whose junction lost the term.
+        term: the weighted signal, in the resolver's notation (``0.00021 * -O+(x3)``).
+        bound_n: worst-case change of any tendon force over the torque box, N.
+        bound_pct_fs: the same in % of the force pins' full scale.
+    """
+
+    stage: str
+    term: str
+    bound_n: float
+    bound_pct_fs: float
 
 
 class PartKind(enum.Enum):
@@ -127,6 +180,9 @@ class CircuitSummary:
     naive_opamps: int
     max_bias_n: float
     force_v_per_n: float
+    lowering: Lowering = Lowering.FOLDED
+    summers: int = 0
+    t_networks: int = 0
 
 
 @dataclass(frozen=True)
@@ -144,6 +200,14 @@ class Circuit:
         max_bias_n: the pretension at the bias pin's full scale.
         force_v_per_n: the tendon outputs' scale.
         headroom_v: the op-amp's output headroom to each rail (from the parts catalogue).
+        lowering: which lowering built it.
+        naive_opamps: op-amps of the literal translation, for comparison (3K + m + 1 for K
+            nodes and m tendons: a summer, an O+ and an O- per node, a summer per tendon, the
+            bias inverter).
+        techniques: how junctions with wide coefficient spreads were built.
+        dropped: terms left out, each with the bound of its effect.
+        absolutes: where the default lowering forms each |x_k|: (stage, nodes k whose |x_k|
+            its summing junction forms from the two branches of node k).
     """
 
     name: str
@@ -156,6 +220,11 @@ class Circuit:
     max_bias_n: float
     force_v_per_n: float
     headroom_v: float
+    lowering: Lowering = Lowering.FOLDED
+    naive_opamps: int = 0
+    techniques: tuple[TechniqueUse, ...] = ()
+    dropped: tuple[DroppedTerm, ...] = ()
+    absolutes: tuple[tuple[str, tuple[int, ...]], ...] = ()
 
     @property
     def subckt(self) -> str:
@@ -166,7 +235,16 @@ class Circuit:
         return self.options.supply_v
 
     def part(self, designator: str) -> Part:
-        return next(p for p in self.parts if p.designator == designator)
+        return self._index[designator]
+
+    @cached_property
+    def _index(self) -> dict[str, Part]:
+        return {p.designator: p for p in self.parts}
+
+    def input_ohm(self, group: tuple[str, ...]) -> float:
+        """The transresistance of one logical input: the sum of a series group, or
+        ``R1 + R2 + R1 R2 / R3`` for a T-network (its third part returns to ground)."""
+        return transresistance_ohm(tuple(self.part(d) for d in group))
 
     def parts_of(self, kind: PartKind) -> tuple[Part, ...]:
         return tuple(p for p in self.parts if p.kind is kind)
@@ -184,8 +262,6 @@ class Circuit:
     @property
     def summary(self) -> CircuitSummary:
         """Counts (op-amps, packages, parts, depth), inverters and scales."""
-        nodes = len(self.stages_of(Role.NODE))
-        outputs = len(self.stages_of(Role.OUTPUT))
         return CircuitSummary(
             opamps=len(self.stages),
             packages=len(self.parts_of(PartKind.OPAMP)),
@@ -194,7 +270,28 @@ class Circuit:
             capacitors=len(self.parts_of(PartKind.CAPACITOR)),
             depth=max((s.level for s in self.stages), default=0),
             inverters=tuple(s.outputs[0] for s in self.stages_of(Role.INVERTER)),
-            naive_opamps=3 * nodes + outputs + 1,
+            naive_opamps=self.naive_opamps,
             max_bias_n=self.max_bias_n,
             force_v_per_n=self.force_v_per_n,
+            lowering=self.lowering,
+            summers=len(self.stages_of(Role.SUMMER)),
+            t_networks=sum(
+                1 for s in self.stages for group in s.inputs if is_t_network(self, group)
+            ),
         )
+
+
+def is_t_network(circuit: Circuit, group: tuple[str, ...]) -> bool:
+    """Whether a logical input is a T-network (its last part returns to ground)."""
+    return len(group) >= 3 and GROUND in circuit.part(group[-1]).nets
+
+
+def transresistance_ohm(parts: tuple[Part, ...]) -> float:
+    """Series resistance of a group, or ``R1 + R2 + R1 R2 / R3`` for a T-network: R1 from
+    the source to the mid node, R2 on to the junction, then R3 (one part or a series pair)
+    from the mid node to ground."""
+    if len(parts) >= 3 and GROUND in parts[-1].nets:
+        r1, r2 = parts[0].ohm, parts[1].ohm
+        r3 = sum(p.ohm for p in parts[2:])
+        return r1 + r2 + r1 * r2 / r3
+    return sum(p.ohm for p in parts)

@@ -1,8 +1,10 @@
 """The circuit as designed, evaluated with ideal op-amps and diodes: the error that E-series
-rounding alone causes (the *nominal design error*), before any SPICE model is involved.
+rounding alone causes (the *nominal design error*), before any SPICE model is involved, and
+the spread over Monte Carlo boards whose resistors are drawn within their tolerance.
 
 It reads only the ``Circuit`` model (parts, nets, stages), so it checks the lowering
-independently of the resolver IR that produced it.
+independently of the resolver IR that produced it. Every stage is evaluated for all points
+and all Monte Carlo draws at once (arrays of shape (draws, points)).
 """
 
 from __future__ import annotations
@@ -11,11 +13,74 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from resolver_circuits.circuit.model import Circuit, PartKind, Role
+from resolver_circuits.circuit.model import GROUND, Circuit, PartKind, Role
+
+TOLERANCE_CHUNK = 50
 
 
-def _ohms(circuit: Circuit, group: tuple[str, ...], scale: dict[str, float] | None = None) -> float:
-    return sum(circuit.part(d).ohm * (scale[d] if scale else 1.0) for d in group)
+@dataclass(frozen=True, slots=True)
+class _Group:
+    """One logical resistor: part indices, and whether it is a T-network."""
+
+    parts: tuple[int, ...]
+    tee: bool
+
+    def ohm(self, r: np.ndarray) -> np.ndarray:
+        """Transresistance for resistor values ``r`` of shape (draws, parts)."""
+        if not self.tee:
+            total: np.ndarray = r[:, list(self.parts)].sum(axis=1)
+            return total
+        r1, r2 = r[:, self.parts[0]], r[:, self.parts[1]]
+        r3 = r[:, list(self.parts[2:])].sum(axis=1)
+        tee: np.ndarray = r1 + r2 + r1 * r2 / r3
+        return tee
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    ohm: np.ndarray
+    index: dict[str, int]
+    stages: tuple[
+        tuple[Role, tuple[tuple[str, _Group], ...], tuple[_Group, ...], tuple[str, ...]], ...
+    ]
+
+
+def _compile(circuit: Circuit) -> _Compiled:
+    resistors = circuit.parts_of(PartKind.RESISTOR)
+    index = {p.designator: k for k, p in enumerate(resistors)}
+
+    def group(designators: tuple[str, ...]) -> _Group:
+        tee = len(designators) >= 3 and GROUND in circuit.part(designators[-1]).nets
+        return _Group(tuple(index[d] for d in designators), tee)
+
+    stages = tuple(
+        (
+            s.role,
+            tuple((net, group(g)) for net, g in zip(s.sources, s.inputs, strict=True)),
+            tuple(group(g) for g in s.feedback),
+            s.outputs,
+        )
+        for s in circuit.stages
+    )
+    return _Compiled(np.array([p.ohm for p in resistors]), index, stages)
+
+
+def _evaluate(
+    compiled: _Compiled, pin_volts: dict[str, np.ndarray], r: np.ndarray
+) -> dict[str, np.ndarray]:
+    """Net voltages of shape (draws, points) for resistor values ``r`` (draws, parts)."""
+    volts: dict[str, np.ndarray] = {
+        k: np.asarray(v, dtype=float)[None, :] for k, v in pin_volts.items()
+    }
+    for role, inputs, feedback, outputs in compiled.stages:
+        current = sum(volts[net] / g.ohm(r)[:, None] for net, g in inputs)
+        current = np.asarray(current, dtype=float)
+        if role is Role.NODE:
+            volts[outputs[1]] = -feedback[0].ohm(r)[:, None] * np.maximum(current, 0.0)
+            volts[outputs[2]] = feedback[1].ohm(r)[:, None] * np.maximum(-current, 0.0)
+        else:
+            volts[outputs[0]] = -feedback[0].ohm(r)[:, None] * current
+    return volts
 
 
 def evaluate_circuit(
@@ -25,24 +90,12 @@ def evaluate_circuit(
 
     ``scale`` multiplies resistor values by designator (a tolerance draw); None = nominal.
     """
-
-    def ohms(group: tuple[str, ...]) -> float:
-        return _ohms(circuit, group, scale)
-
-    volts = dict(pin_volts)
-    for stage in circuit.stages:
-        current = sum(
-            volts[net] / _ohms(circuit, group)
-            for net, group in zip(stage.sources, stage.inputs, strict=True)
-        )
-        current = np.asarray(current, dtype=float)
-        if stage.role is Role.NODE:
-            neg, pos = stage.outputs[1], stage.outputs[2]
-            volts[neg] = -ohms(stage.feedback[0]) * np.maximum(current, 0.0)
-            volts[pos] = ohms(stage.feedback[1]) * np.maximum(-current, 0.0)
-        else:
-            volts[stage.outputs[0]] = -ohms(stage.feedback[0]) * current
-    return volts
+    compiled = _compile(circuit)
+    r = compiled.ohm.copy()
+    for designator, factor in (scale or {}).items():
+        r[compiled.index[designator]] *= factor
+    volts = _evaluate(compiled, pin_volts, r[None, :])
+    return {net: v[0] for net, v in volts.items()}
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,6 +107,17 @@ class NominalError:
     points: int
 
 
+def _errors(circuit: Circuit, volts: dict[str, np.ndarray], tensions: np.ndarray) -> np.ndarray:
+    """|error| in % FS of shape (draws, points, outputs)."""
+    pins = circuit.interface.force_pins
+    return np.abs(
+        np.stack(
+            [pin.error_pct_fs(volts[pin.name], tensions[:, k]) for k, pin in enumerate(pins)],
+            axis=-1,
+        )
+    )
+
+
 def nominal_error(
     circuit: Circuit,
     tensions: np.ndarray,
@@ -63,14 +127,8 @@ def nominal_error(
 ) -> NominalError:
     """Compare the ideal-parts circuit with reference tensions (N, m) at the same inputs."""
     volts = evaluate_circuit(circuit, circuit.interface.input_volts(tau, bias), scale)
-    errors = [
-        pin.error_pct_fs(volts[pin.name], tensions[:, k])
-        for k, pin in enumerate(circuit.interface.force_pins)
-    ]
-    stacked = np.abs(np.array(errors))
-    return NominalError(
-        float(stacked.max()), float(np.sqrt(np.mean(stacked**2))), int(tau.shape[0])
-    )
+    errors = _errors(circuit, volts, tensions)
+    return NominalError(float(errors.max()), float(np.sqrt(np.mean(errors**2))), int(tau.shape[0]))
 
 
 def tolerance_error(
@@ -86,11 +144,12 @@ def tolerance_error(
     max error in % FS: what a board built with parts of that tolerance can be expected to show.
     """
     rng = np.random.default_rng(seed)
-    resistors = [p.designator for p in circuit.parts_of(PartKind.RESISTOR)]
+    compiled = _compile(circuit)
+    factors = 1.0 + rng.uniform(-tolerance, tolerance, (trials, len(compiled.ohm)))
+    pins = circuit.interface.input_volts(tau, bias)
     worst = []
-    for _ in range(trials):
-        draw = dict(
-            zip(resistors, 1.0 + rng.uniform(-tolerance, tolerance, len(resistors)), strict=True)
-        )
-        worst.append(nominal_error(circuit, tensions, tau, bias, draw).max_pct_fs)
-    return float(np.percentile(worst, 95))
+    for start in range(0, trials, TOLERANCE_CHUNK):
+        r = compiled.ohm[None, :] * factors[start : start + TOLERANCE_CHUNK]
+        errors = _errors(circuit, _evaluate(compiled, pins, r), tensions)
+        worst.append(errors.max(axis=(1, 2)))
+    return float(np.percentile(np.concatenate(worst), 95))

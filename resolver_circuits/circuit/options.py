@@ -13,6 +13,9 @@ from resolver_circuits.parts.opamps import OPAMP_NAMES
 
 RESISTOR_SERIES = ("E24", "E96", "E192")
 PACKAGES = ("quad", "dual")
+#: ``folded`` (default: one rectifier op-amp per tree node) or ``direct`` (the equations as
+#: written); the values of ``circuit.model.Lowering``.
+LOWERINGS = ("folded", "direct")
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,6 +37,8 @@ class CircuitOptions:
         series_pairs: allow two resistors in series where one E-value misses its ratio.
         pair_threshold: relative value error above which a series pair is used.
         package: op-amp package, ``quad`` (4 sections) or ``dual`` (2).
+        lowering: ``folded`` (one rectifier op-amp per tree node) or ``direct`` (a summer per
+            node argument, a rectifier per O+/O-, an absolute-value stage per |x|).
     """
 
     opamp: str = "tl07x"
@@ -48,9 +53,15 @@ class CircuitOptions:
     series_pairs: bool = True
     pair_threshold: float = 2e-4
     package: str = "quad"
+    lowering: str = "folded"
 
     def __post_init__(self) -> None:
-        choices = {"opamp": OPAMP_NAMES, "resistor_series": RESISTOR_SERIES, "package": PACKAGES}
+        choices = {
+            "opamp": OPAMP_NAMES,
+            "resistor_series": RESISTOR_SERIES,
+            "package": PACKAGES,
+            "lowering": LOWERINGS,
+        }
         for key, allowed in choices.items():
             if getattr(self, key) not in allowed:
                 raise SpecError(

@@ -1,21 +1,24 @@
-"""Scaling to the rails: volts per newton for every signal, from the torque box.
+"""Scaling to the rails: volts per newton of every signal, from the torque box.
 
-Inputs use the standard full scale (|tau_i| = max_torque_i at ``input_full_scale_v``). Each
-rectifier branch is scaled so its bound reaches ``signal_full_scale_v``; all tendon outputs share
+Inputs use the standard full scale (|tau_i| = max_torque_i at ``input_full_scale_v``).
+Every internal signal (rectifier branch, summer, absolute value) starts at full scale, its
+bound at ``signal_full_scale_v``; inverters keep their input's scale; all tendon outputs share
 one round volts-per-newton (1-1.2-1.5-2-2.5-3-4-5-6-8 steps) so their largest bound fits the
-same swing.
+same swing. ``circuit.spread`` may then lower some internal scales so that every junction's
+resistor ratios fit the resistor range.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from resolver_circuits.circuit.bounds import Bounds
 from resolver_circuits.circuit.model import Role
 from resolver_circuits.circuit.options import CircuitOptions
-from resolver_circuits.circuit.plan import Plan, Source, SourceKind
+from resolver_circuits.circuit.plan import Plan
 from resolver_circuits.circuit.signals import Basis
+from resolver_circuits.circuit.sources import Source, SourceKind
 from resolver_circuits.core.resolver import Resolver
 from resolver_circuits.errors import CircuitError
 
@@ -28,32 +31,29 @@ class Scaling:
 
     Attributes:
         torque_v_per_nm: pin scale of each torque input (V per N*m).
-        torque_v_per_n: the same signal as volts per newton of t_j = tau_j / r_j.
         bias_v_per_n: bias pin scale (V per N).
         max_bias_n: the bias at the bias pin's full scale.
         force_v_per_n: the tendon outputs' scale (V per N).
-        branch_v_per_n: node -> (negative branch, positive branch) scale, V per N of O+/O-.
-        branch_peak_n: node -> bounds of (O+(u), O-(u)) over the box, newtons.
-        force_peak_n: bound of each tendon force over the box and bias range.
+        volts: V per N of every signal (pins, inverters, branches, summers, force pins).
+        peaks_n: bound of |signal| over the torque box and bias range, newtons.
     """
 
     torque_v_per_nm: tuple[float, ...]
-    torque_v_per_n: tuple[float, ...]
     bias_v_per_n: float
     max_bias_n: float
     force_v_per_n: float
-    branch_v_per_n: dict[int, tuple[float, float]]
-    branch_peak_n: dict[int, tuple[float, float]]
-    force_peak_n: tuple[float, ...]
+    volts: dict[Source, float]
+    peaks_n: dict[Source, float]
 
     def volts_per_newton(self, source: Source) -> float:
-        """Scale of a source net (inverters keep their input's scale, with the sign flipped)."""
-        if source.kind.is_torque:
-            return self.torque_v_per_n[source.index]
-        if source.kind.is_bias:
-            return self.bias_v_per_n
-        negative, positive = self.branch_v_per_n[source.index]
-        return negative if source.kind is SourceKind.RECT_NEG else positive
+        return self.volts[source]
+
+    def swing_v(self, source: Source) -> float:
+        """Bound of the signal's voltage over the box."""
+        return self.volts[source] * self.peaks_n[source]
+
+    def with_volts(self, updates: dict[Source, float]) -> Scaling:
+        return replace(self, volts={**self.volts, **updates})
 
 
 def scale(
@@ -64,36 +64,42 @@ def scale(
     max_torque_nm: tuple[float, ...],
     options: CircuitOptions,
 ) -> Scaling:
-    """Choose every scale (see the module docstring)."""
+    """Choose every scale at full scale (see the module docstring).
+
+    Raises:
+        CircuitError: a rectifier never conducts on one side over the torque box.
+    """
     radii = resolver.structure.radii
     v_per_nm = tuple(options.input_full_scale_v / t for t in max_torque_nm)
-    v_per_n = tuple(v * r for v, r in zip(v_per_nm, radii, strict=True))
-    peaks = {}
-    for junction in plan.junctions:
-        if junction.role is Role.NODE:
-            k, sigma = junction.index, junction.sigma
-            high, low = float(bounds.x_max[k]), float(-bounds.x_min[k])
-            peaks[k] = (high, low) if sigma == 1 else (low, high)
-    for k, (plus, minus) in peaks.items():
-        if plus <= 0 or minus <= 0:
-            raise CircuitError(
-                f"node x{k + 1} never conducts on one side over the torque box; check max_torque"
-            )
-    vfs = options.signal_full_scale_v
-    branch = {k: (vfs / plus, vfs / minus) for k, (plus, minus) in peaks.items()}
     unbiased = [bounds.upper(basis.of_terms(o.terms), bias_max=0.0) for o in resolver.outputs]
     max_bias = options.max_bias_n or 0.25 * max(unbiased)
-    forces = tuple(bounds.upper(basis.of_terms(o.terms), max_bias) for o in resolver.outputs)
-    force_scale = _nice_floor(vfs / max(forces))
+    forces = {o.tendon: bounds.upper(basis.of_terms(o.terms), max_bias) for o in resolver.outputs}
+    vfs = options.signal_full_scale_v
+    force_scale = _nice_floor(vfs / max(forces.values()))
+    volts: dict[Source, float] = {}
+    peaks: dict[Source, float] = {}
+    for j, (v, r) in enumerate(zip(v_per_nm, radii, strict=True)):
+        volts[Source(SourceKind.TORQUE, j)] = v * r
+        peaks[Source(SourceKind.TORQUE, j)] = float(bounds.t_max[j])
+    volts[Source(SourceKind.BIAS, 0)] = options.input_full_scale_v / max_bias
+    peaks[Source(SourceKind.BIAS, 0)] = max_bias
+    for junction in plan.junctions:
+        for out in junction.outputs:
+            if out.kind is SourceKind.FORCE:
+                volts[out], peaks[out] = force_scale, forces[out.index]
+                continue
+            peaks[out] = bounds.peak(out, max_bias)
+            if peaks[out] <= 0:
+                raise CircuitError(
+                    f"stage {junction.name} never conducts on one side over the torque box; "
+                    "check max_torque"
+                )
+            if junction.role is Role.INVERTER:
+                volts[out] = volts[junction.inputs[0][0]]
+            else:
+                volts[out] = vfs / peaks[out]
     return Scaling(
-        v_per_nm,
-        v_per_n,
-        options.input_full_scale_v / max_bias,
-        max_bias,
-        force_scale,
-        branch,
-        peaks,
-        forces,
+        v_per_nm, options.input_full_scale_v / max_bias, max_bias, force_scale, volts, peaks
     )
 
 

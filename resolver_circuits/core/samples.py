@@ -3,12 +3,17 @@
 ``controllable_matrix`` draws a random positive null vector h and rows orthogonal to it:
 integer rows (entries -2..2, one column solved so that row . h = 0) or real rows (Gaussian,
 projected onto h-perp). ``routing_matrix`` draws routings like the paper's: entries -1, 0, +1
-with h in {1, 2}. Either may be rank-deficient; ``Structure`` decides.
+with h in {1, 2}; ``moment_arm_matrix`` gives such a routing measured moment arms (6-14 mm);
+``real_matrix`` rounds a real one to two decimals. Any may be rank-deficient or uncontrollable;
+``Structure`` decides, and ``seeded_structure`` returns the first one it accepts.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from resolver_circuits.core.structure import Structure
+from resolver_circuits.errors import StructureError
 
 
 def controllable_matrix(
@@ -48,3 +53,58 @@ def routing_matrix(
         if len(rows) == n:
             return rows
     return None
+
+
+def moment_arm_matrix(
+    rng: np.random.Generator, n: int, arm_range_mm: tuple[float, float] = (6.0, 14.0)
+) -> list[list[float]] | None:
+    """A paper-like routing whose every nonzero entry is a moment arm in metres, drawn from
+    ``arm_range_mm`` and rounded to 0.1 mm (a measured finger; use with radii 1)."""
+    signs = routing_matrix(rng, n)
+    if signs is None:
+        return None
+    arms = np.round(rng.uniform(*arm_range_mm, (n, n + 1)), 1) / 1000.0
+    arm_matrix: list[list[float]] = (np.array(signs) * arms).tolist()
+    return arm_matrix
+
+
+def real_matrix(rng: np.random.Generator, n: int, decimals: int = 2) -> list[list[float]]:
+    """``controllable_matrix(integer=False)`` rounded to ``decimals`` (as a user types one)."""
+    rounded: list[list[float]] = np.round(
+        np.array(controllable_matrix(rng, n, integer=False)), decimals
+    ).tolist()
+    return rounded
+
+
+#: Kinds of seeded structure: paper-like routings with random pulley radii, measured moment
+#: arms (radii 1), and real matrices rounded to two decimals whose h_min / h_max >= 0.05.
+SAMPLE_KINDS = ("routing", "moment-arms", "real")
+MIN_H_RATIO = 0.05
+MAX_DRAWS = 10_000
+
+
+def seeded_structure(kind: str, seed: int, n: int) -> Structure:
+    """The first controllable structure of a kind that the generator seeded with ``seed``
+    draws (deterministic): ``routing``, ``moment-arms`` or ``real`` (see ``SAMPLE_KINDS``)."""
+    if kind not in SAMPLE_KINDS:
+        raise ValueError(f"unknown sample kind {kind!r}; choose one of {', '.join(SAMPLE_KINDS)}")
+    rng = np.random.default_rng(seed)
+    for _ in range(MAX_DRAWS):
+        radii: list[float] | None = None
+        if kind == "routing":
+            matrix: list[list[int]] | list[list[float]] | None = routing_matrix(rng, n)
+            radii = rng.uniform(0.003, 0.05, n).tolist()
+        elif kind == "moment-arms":
+            matrix = moment_arm_matrix(rng, n)
+        else:
+            matrix = real_matrix(rng, n)
+        if matrix is None:
+            continue
+        try:
+            structure = Structure(matrix, radii, name=f"{kind}-{n}-{seed}")
+        except StructureError:
+            continue
+        h = structure.h_array()
+        if kind != "real" or h.min() / h.max() >= MIN_H_RATIO:
+            return structure
+    raise ValueError(f"no controllable {kind} structure of {n} joints in {MAX_DRAWS} draws")

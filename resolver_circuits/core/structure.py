@@ -144,7 +144,11 @@ def _read_number(value: object, where: str) -> Scalar:
 def _entry(value: object, where: str) -> Scalar:
     """A matrix entry: a number whose magnitude, if nonzero, is within the supported range."""
     number = _read_number(value, where)
-    magnitude = abs(number)
+    magnitude: Fraction | float = (
+        Fraction(abs(number.numerator), number.denominator)
+        if isinstance(number, Fraction)
+        else abs(float(number))
+    )
     if magnitude != 0 and not MIN_ENTRY <= magnitude <= MAX_ENTRY:
         shown = f"{float(magnitude):g}" if magnitude < 1e308 else "above 1e308"
         raise StructureError(

@@ -13,19 +13,17 @@ from typing import Any
 
 import numpy as np
 
-from resolver_circuits.circuit.lower import lower
-from resolver_circuits.circuit.model import Circuit
+from resolver_circuits.circuit.lower import design, lower
+from resolver_circuits.circuit.model import Circuit, is_t_network
 from resolver_circuits.circuit.nominal import NominalError, nominal_error, tolerance_error
 from resolver_circuits.circuit.options import CircuitOptions
+from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
 from resolver_circuits.core.resolver import Resolver, derive
 from resolver_circuits.hardware.netlist import write_netlist
 from resolver_circuits.spec import Spec
 
 NOMINAL_POINTS = 4000
-#: Largest nominal design error (E-series rounding, ideal parts) a build accepts before it
-#: tightens the value matching; half the ideal-model validation goal (0.01% FS).
-NOMINAL_BUDGET_PCT_FS = 0.005
-TIGHTENINGS = 4
+TIGHTENINGS = 6
 TOLERANCE_POINTS = 400
 
 
@@ -69,31 +67,38 @@ def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = 
     """Derive, lower and check one spec.
 
     When E-series rounding alone would exceed ``NOMINAL_BUDGET_PCT_FS``, the value matching is
-    tightened (the series-pair threshold halved) and the circuit lowered again, a few times.
+    tightened (the series-pair threshold halved) and the values realised again (the plan and
+    scaling stay), a few times; ``NOMINAL_BUDGET_PCT_FS`` is half the ideal-model goal.
     """
     resolver = derive(spec.structure, tree=tree)
     options = options or spec.circuit
-    for _ in range(TIGHTENINGS):
-        circuit = lower(resolver, spec, options)
-        nominal, spread = _nominal(spec, resolver, circuit)
+    designed = design(resolver, spec, options)
+    inputs = _nominal_inputs(spec, resolver, designed.scaling.max_bias_n)
+    found: list[tuple[float, int, Circuit, NominalError]] = []
+    for attempt in range(TIGHTENINGS):
+        circuit = lower(resolver, spec, options, designed)
+        nominal = nominal_error(circuit, *inputs)
+        found.append((nominal.max_pct_fs, attempt, circuit, nominal))
         if nominal.max_pct_fs <= NOMINAL_BUDGET_PCT_FS or not options.series_pairs:
             break
         options = replace(options, pair_threshold=options.pair_threshold / 2)
+    _, _, circuit, nominal = min(found, key=lambda f: f[:2])
+    forces, tau, bias = (x[:TOLERANCE_POINTS] for x in inputs)
+    tolerance = circuit.options.resistor_tolerance_pct / 100.0
+    spread = tolerance_error(circuit, forces, tau, bias, tolerance)
     return Build(spec, resolver, circuit, nominal, spread)
 
 
-def _nominal(spec: Spec, resolver: Resolver, circuit: Circuit) -> tuple[NominalError, float]:
-    """Nominal error (E-series rounding) and the 95th-percentile error with toleranced parts."""
+def _nominal_inputs(
+    spec: Spec, resolver: Resolver, max_bias_n: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Reference forces, torques and biases of the nominal-error points (seeded)."""
     rng = np.random.default_rng(0)
     box = np.array(spec.max_torque_nm)
     tau = rng.uniform(-1.0, 1.0, (NOMINAL_POINTS, spec.structure.n_joints)) * box
-    bias = rng.uniform(0.0, circuit.max_bias_n, NOMINAL_POINTS)
+    bias = rng.uniform(0.0, max_bias_n, NOMINAL_POINTS)
     forces = resolver.tensions(tau) + bias[:, None] * spec.structure.h_array()
-    nominal = nominal_error(circuit, forces, tau, bias)
-    tolerance = circuit.options.resistor_tolerance_pct / 100.0
-    few = slice(0, TOLERANCE_POINTS)
-    spread = tolerance_error(circuit, forces[few], tau[few], bias[few], tolerance)
-    return nominal, spread
+    return forces, tau, bias
 
 
 def _json(document: Any) -> str:
@@ -119,7 +124,8 @@ def _circuit_document(result: Build) -> dict[str, Any]:
                 {
                     "source": net,
                     "resistors": list(group),
-                    "ohm": _round(sum(c.part(d).ohm for d in group)),
+                    "ohm": _round(c.input_ohm(group)),
+                    **({"t_network": True} if is_t_network(c, group) else {}),
                 }
                 for net, group in zip(s.sources, s.inputs, strict=True)
             ],
@@ -143,8 +149,21 @@ def _circuit_document(result: Build) -> dict[str, Any]:
             "capacitors": summary.capacitors,
             "depth": summary.depth,
             "naive_opamps": summary.naive_opamps,
+            "summers": summary.summers,
+            "t_networks": summary.t_networks,
+            "dropped_terms": len(c.dropped),
         },
+        "lowering": c.lowering.value,
         "inverters": list(summary.inverters),
+        "techniques": [
+            {"stage": u.stage, "technique": u.technique.value, "detail": u.detail}
+            for u in c.techniques
+        ],
+        "dropped_terms": _dropped_document(c),
+        "absolute_values": [
+            {"stage": stage, "forms": [f"|x{k + 1}|" for k in nodes]}
+            for stage, nodes in c.absolutes
+        ],
         "scaling": {
             "input_full_scale_v": o.input_full_scale_v,
             "signal_full_scale_v": o.signal_full_scale_v,
@@ -171,19 +190,84 @@ def _circuit_document(result: Build) -> dict[str, Any]:
     }
 
 
+def _dropped_document(c: Circuit) -> dict[str, Any]:
+    return {
+        "limit_pct_fs": DROP_LIMIT_PCT_FS,
+        "rule": "a term is left out only when the summed worst-case effect of every dropped "
+        "term on each tendon output over the torque box stays below a tenth of the nominal "
+        f"design budget ({NOMINAL_BUDGET_PCT_FS}% FS, half the ideal-model goal)",
+        "min_tension_bound_n": _round(-sum(d.bound_n for d in c.dropped)),
+        "terms": [
+            {
+                "stage": d.stage,
+                "term": d.term,
+                "bound_n": _round(d.bound_n),
+                "bound_pct_fs": _round(d.bound_pct_fs),
+            }
+            for d in c.dropped
+        ],
+    }
+
+
 def equations_markdown(result: Build) -> str:
-    """``equations.md``: the resolver's equations and the stage that computes each."""
+    """``equations.md``: the resolver's equations, the stage that computes each, where each
+    |x| is formed, and any term left out or technique used for a wide coefficient spread."""
+    c = result.circuit
     lines = [
         result.resolver.equations("markdown"),
+        "",
+        f"Lowering: {c.lowering.value}.",
         "",
         "| stage | op-amp | computes | swing bound (V) |",
         "|---|---|---|---|",
     ]
-    for s in result.circuit.stages:
+    for s in c.stages:
         equation = s.equation.replace("|", "\\|")
         swing = ", ".join(f"{v:.2f}" for v in s.swing_v)
         lines.append(f"| {s.name} | {s.section} | {equation} | {swing} |")
+    lines += _absolute_lines(c) + _technique_lines(c)
     return "\n".join(lines) + "\n"
+
+
+def _absolute_lines(c: Circuit) -> list[str]:
+    if not c.absolutes:
+        return []
+    lines = [
+        "",
+        "Where each \\|x\\| is formed (O+(x) + O-(x) = \\|x\\|, inside a summing junction):",
+        "",
+    ]
+    for stage, nodes in c.absolutes:
+        section = next(s.section for s in c.stages if s.name == stage)
+        for k in nodes:
+            lines.append(
+                f"- \\|x{k + 1}\\| at the summing junction of {stage} ({section}), from the "
+                f"branches n_x{k + 1}_neg and n_x{k + 1}_pos of X{k + 1}"
+            )
+    return lines
+
+
+def _technique_lines(c: Circuit) -> list[str]:
+    lines = []
+    if c.techniques:
+        lines += ["", "Wide coefficient spreads:", ""]
+        lines += [f"- {u.stage}: {u.technique.value}, {u.detail}" for u in c.techniques]
+    if c.dropped:
+        bound = sum(d.bound_n for d in c.dropped)
+        lines += [
+            "",
+            f"Terms left out (each below {DROP_LIMIT_PCT_FS}% FS on every output, together too):",
+            "",
+        ]
+        lines += [
+            f"- {d.stage}: {d.term}, at most {d.bound_n:.3g} N ({d.bound_pct_fs:.2g}% FS)"
+            for d in c.dropped
+        ]
+        lines += [
+            "",
+            f"With zero bias a tendon force may read as low as {-bound:.3g} N instead of 0.",
+        ]
+    return lines
 
 
 def shipped_netlists() -> dict[str, str]:

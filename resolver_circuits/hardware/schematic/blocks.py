@@ -41,9 +41,12 @@ class Block:
 def _stage_block(stage: Stage) -> Block:
     parts = [p.strip() for p in stage.equation.split(";")]
     lines = [line for p in parts[:2] for line in textwrap.wrap(p, WRAP)]
-    kind = {Role.NODE: "rectifier node", Role.OUTPUT: "tendon force", Role.INVERTER: "inverter"}[
-        stage.role
-    ]
+    kind = {
+        Role.NODE: "rectifier node",
+        Role.OUTPUT: "tendon force",
+        Role.INVERTER: "inverter",
+        Role.SUMMER: "summer",
+    }[stage.role]
     outputs = stage.signal_outputs
     names = ("-O+(u)", "+O-(u)") if stage.role is Role.NODE else ("",)
     head = f"{stage.name} ({stage.section}): {kind}"
@@ -55,9 +58,10 @@ def blocks_of(circuit: Circuit) -> list[Block]:
     pins = [
         Block(p.name, (p.name, p.units), (), (p.name,), ("",)) for p in circuit.interface.inputs
     ]
-    order = {Role.INVERTER: 0, Role.NODE: 1, Role.OUTPUT: 2}
+    order = {Role.INVERTER: 0, Role.NODE: 1, Role.SUMMER: 1, Role.OUTPUT: 2}
+    inner = (Role.NODE, Role.SUMMER)
     stages = sorted(
-        circuit.stages, key=lambda s: (order[s.role], s.level if s.role is Role.NODE else 0)
+        circuit.stages, key=lambda s: (order[s.role], s.level if s.role in inner else 0)
     )
     return pins + [_stage_block(s) for s in stages]
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import textwrap
 from dataclasses import dataclass, field
 
-from resolver_circuits.circuit.model import GROUND, Circuit, Role, Stage
+from resolver_circuits.circuit.model import GROUND, Circuit, Role, Stage, is_t_network
 from resolver_circuits.hardware.schematic.geometry import (
     BODY,
     CHAR_W,
@@ -33,6 +33,8 @@ PITCH = 1.75
 INPUT_SPAN = 5.0
 """Length of an input row, label tip to bus (room for a series pair)."""
 TITLE_LINE = 0.45
+SHUNT_SPAN = 1.3
+"""Length of each shunt part of a T-network input, down from its mid node."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,6 +61,17 @@ class _Items:
             start = _lerp(a, b, k / count)
             end = _lerp(a, b, (k + 1) / count)
             self.part(designator, start, end)
+
+    def tee(self, group: tuple[str, ...], a: Point, b: Point) -> float:
+        """A T-network input: R1 and R2 in series from a to b, the shunt from their mid node
+        down to ground; returns how far below the row the shunt reaches."""
+        self.row(group[:2], a, b)
+        mid = _lerp(a, b, 0.5)
+        depth = SHUNT_SPAN * (len(group) - 2)
+        bottom = (mid[0], round(mid[1] - depth, 4))
+        self.row(group[2:], mid, bottom)
+        self.items.append(Ground(bottom))
+        return depth + 0.5
 
     def part(self, designator: str, start: Point, end: Point) -> None:
         part = self.circuit.part(designator)
@@ -92,17 +105,25 @@ def _lerp(a: Point, b: Point, t: float) -> Point:
     return (round(a[0] + (b[0] - a[0]) * t, 4), round(a[1] + (b[1] - a[1]) * t, 4))
 
 
-def _inputs(b: _Items, stage: Stage, x_tip: float, x_bus: float, avoid: tuple[float, ...]) -> float:
+def _inputs(
+    b: _Items, stage: Stage, x_tip: float, x_bus: float, avoid: tuple[float, ...]
+) -> tuple[float, float]:
     """Input rows, top down from the first row position clear of the ``avoid`` heights (where
-    the bus meets feedback rows or the op-amp); returns the lowest row's y."""
+    the bus meets feedback rows or the op-amp); returns the lowest row's y and the lowest y
+    drawn (a T-network's shunt reaches below its row)."""
     y = max(avoid) - PITCH / 2
+    row_y = lowest = y
     for group, source in zip(stage.inputs, stage.sources, strict=True):
         while any(abs(y - a) < 0.8 for a in avoid):
             y -= PITCH / 2
         b.items.append(NetLabel(source, (x_tip, y), label_width(source), body_left=True))
-        b.row(group, (x_tip, y), (x_bus, y))
-        y -= PITCH
-    return y + PITCH
+        row_y = lowest = y
+        if is_t_network(b.circuit, group):
+            lowest = y - b.tee(group, (x_tip, y), (x_bus, y))
+        else:
+            b.row(group, (x_tip, y), (x_bus, y))
+        y = lowest - PITCH
+    return row_y, lowest
 
 
 def _title(stage: Stage, width: float) -> list[str]:
@@ -127,10 +148,10 @@ def summer_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     b.wire(out, (x_fb, y_fb), (x_fb, symbol.out[1]))
     b.wire(out, symbol.out, (x_end, symbol.out[1]))
     b.items.append(NetLabel(out, (x_end, symbol.out[1]), label_width(out), body_left=False))
-    y_low = _inputs(b, stage, label_w, x_bus, (y_fb, symbol.inn[1]))
+    y_low, lowest = _inputs(b, stage, label_w, x_bus, (y_fb, symbol.inn[1]))
     b.wire(stage.junction, (x_bus, y_fb), (x_bus, min(y_low, symbol.inn[1])))
     b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
-    bottom = min(y_low - 0.7, symbol.inp[1] - 1.4)
+    bottom = min(lowest - 0.7, symbol.inp[1] - 1.4)
     return Cell(tuple(b.items), width, -bottom)
 
 
@@ -160,10 +181,10 @@ def node_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     for net, y in ((neg, y_neg), (pos, y_pos)):
         b.wire(net, (x_d, y), (x_end, y))
         b.items.append(NetLabel(net, (x_end, y), label_width(net), body_left=False))
-    y_low = _inputs(b, stage, label_w, x_bus, (y_neg, symbol.inn[1], y_pos))
+    y_low, lowest = _inputs(b, stage, label_w, x_bus, (y_neg, symbol.inn[1], y_pos))
     b.wire(stage.junction, (x_bus, y_neg), (x_bus, min(y_low, y_pos)))
     b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
-    return Cell(tuple(b.items), width, -(min(y_low, y_pos) - 0.9))
+    return Cell(tuple(b.items), width, -(min(lowest, y_pos) - 0.9))
 
 
 def stage_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:

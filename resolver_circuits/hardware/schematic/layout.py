@@ -56,8 +56,9 @@ def _groups(circuit: Circuit) -> list[tuple[str, list[Cell]]]:
     inverters = [s for s in stages if s.role is Role.INVERTER]
     if inverters:
         groups.append(("inverters", [stage_cell(circuit, s, label_w) for s in inverters]))
-    for level in sorted({s.level for s in stages if s.role is Role.NODE}):
-        nodes = [s for s in stages if s.role is Role.NODE and s.level == level]
+    inner = (Role.NODE, Role.SUMMER)
+    for level in sorted({s.level for s in stages if s.role in inner}):
+        nodes = [s for s in stages if s.role in inner and s.level == level]
         groups.append(
             (f"rectifier level {level}", [stage_cell(circuit, s, label_w) for s in nodes])
         )
