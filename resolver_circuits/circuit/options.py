@@ -5,7 +5,7 @@ from __future__ import annotations
 import difflib
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from resolver_circuits.errors import SpecError
@@ -93,6 +93,11 @@ class CircuitOptions:
                 "circuit resistor range must satisfy "
                 "1 kOhm <= resistor_target_ohm < resistor_max_ohm <= 10 MOhm"
             )
+
+    def overridden(self, **overrides: str | None) -> CircuitOptions:
+        """These options with the given fields replaced (None: keep), e.g. from the CLI."""
+        changes: dict[str, Any] = {k: v for k, v in overrides.items() if v is not None}
+        return replace(self, **changes)
 
     @classmethod
     def from_table(cls, table: Mapping[str, Any], **overrides: Any) -> CircuitOptions:

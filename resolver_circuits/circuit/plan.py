@@ -21,6 +21,8 @@ from resolver_circuits.circuit.signals import Basis
 from resolver_circuits.circuit.sources import Source, SourceKind, source_vector
 
 Weighted = tuple[tuple[Source, float], ...]
+#: Cost factor of a source that would need an extra op-amp (``solve_junction``).
+PENALTY = 1e4
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,13 +92,18 @@ def pins_of(n_joints: int) -> list[Source]:
 
 
 def solve_junction(
-    basis: Basis, target: np.ndarray, sources: list[Source], bounds: Bounds | None = None
+    basis: Basis,
+    target: np.ndarray,
+    sources: list[Source],
+    bounds: Bounds | None = None,
+    penalised: frozenset[Source] = frozenset(),
 ) -> Weighted | None:
     """Non-negative weights over ``sources`` summing to ``target`` exactly, or None.
 
     The weights minimise the summed contribution ``sum w_s peak_s`` (each signal's bound over
     the box, from ``bounds``; 1 without them): the least cancellation between inputs, so the
-    least error from each resistor's tolerance, and few inputs.
+    least error from each resistor's tolerance, and few inputs. ``penalised`` sources (ones
+    that would cost an op-amp) count ``PENALTY`` times as much.
     """
     if not sources:
         return None
@@ -104,6 +111,7 @@ def solve_junction(
     matrix = np.column_stack(vectors)
     norms = np.max(np.abs(matrix), axis=0)
     peaks = np.array([bounds.peak(s) for s in sources]) if bounds is not None else norms
+    peaks = peaks * np.array([PENALTY if s in penalised else 1.0 for s in sources])
     scale = float(np.max(np.abs(target))) or 1.0
     result = linprog(
         peaks / norms,

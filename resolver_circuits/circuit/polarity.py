@@ -27,7 +27,7 @@ from resolver_circuits.circuit.sources import Source, SourceKind, source_net
 from resolver_circuits.core.resolver import Resolver
 from resolver_circuits.errors import CircuitError
 
-FLIP_PASSES = 2
+FLIP_PASSES = 1
 
 
 @dataclass
@@ -141,16 +141,26 @@ def _candidates(state: _State) -> list[Source]:
 
 
 def _best_inverters(state: _State, targets: list[np.ndarray]) -> list[Source]:
-    """The inverters to add: the single one that lets most targets be fed, else the fewest
-    torque inverters that give one target every torque term with the sign it needs."""
-    best: tuple[int, Source] | None = None
-    for candidate in _candidates(state):
-        trial = [*state.sources, candidate]
-        fed = sum(solve_junction(state.basis, t, trial) is not None for t in targets)
-        if fed and (best is None or fed > best[0]):
-            best = (fed, candidate)
-    if best is not None:
-        return [best[1]]
+    """The inverters to add. Every candidate is offered at a heavy penalty, so each target
+    takes only the inverters it cannot do without; the smallest such set wins (ties: the one
+    the other targets need most). Else the fewest torque inverters that give one target every
+    torque term it has."""
+    candidates = _candidates(state)
+    pool, penalised = [*state.sources, *candidates], frozenset(candidates)
+    needs: list[tuple[Source, ...]] = []
+    for target in targets:
+        inputs = solve_junction(state.basis, target, pool, state.bounds, penalised)
+        used = tuple(s for s, _ in inputs or () if s in penalised)
+        if used:
+            needs.append(used)
+    if needs:
+        demand = {c: sum(c in used for used in needs) for c in candidates}
+
+        def rank(used: tuple[Source, ...]) -> tuple[int, int]:
+            return (len(used), -sum(demand[c] for c in used))
+
+        chosen: tuple[Source, ...] = min(needs, key=rank)
+        return list(chosen)
     n = state.basis.n_joints
     options = []
     for target in targets:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import replace
 from typing import Any
 
+from resolver_circuits.circuit.options import LOWERINGS
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.files import write_files
 from resolver_circuits.hardware.bundle import build
@@ -23,12 +23,18 @@ def register(sub: Any) -> None:
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.add_argument("--tree", help="force the tree, e.g. '((1,2),(3,4))'")
     p.add_argument("--opamp", choices=OPAMP_NAMES, help="op-amp model (default: spec or tl07x)")
+    p.add_argument(
+        "--lowering",
+        choices=LOWERINGS,
+        help="folded (default: one rectifier op-amp per tree node) or direct (the equations "
+        "as written: a summer per node argument, a rectifier per O+/O-, a stage per |x|)",
+    )
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     spec = resolve_spec(args.spec)
-    options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
+    options = spec.circuit.overridden(opamp=args.opamp, lowering=args.lowering)
     result = build(spec, tree=args.tree, options=options)
     written = write_files(args.output, {**result.files(), **drawing_files(result.circuit)})
     c = result.circuit.summary

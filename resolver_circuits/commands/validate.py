@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import replace
 from typing import Any
 
+from resolver_circuits.circuit.options import LOWERINGS
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.files import write_files
 from resolver_circuits.errors import InputError
@@ -25,6 +25,12 @@ def register(sub: Any) -> None:
     p.add_argument("spec", help=SPEC_HELP)
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.add_argument("--opamp", choices=OPAMP_NAMES, help="op-amp model (default: spec or tl07x)")
+    p.add_argument(
+        "--lowering",
+        choices=LOWERINGS,
+        help="folded (default: one rectifier op-amp per tree node) or direct (the equations "
+        "as written: a summer per node argument, a rectifier per O+/O-, a stage per |x|)",
+    )
     p.add_argument("--points", type=int, default=10_000, help="DC points (default 10000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random points")
     p.add_argument("--tree", help="force the tree, e.g. '((1,2),(3,4))'")
@@ -36,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     if args.points < 1:
         raise InputError(f"--points is {args.points}; give the number of DC points, at least 1")
     spec = resolve_spec(args.spec)
-    options = replace(spec.circuit, opamp=args.opamp) if args.opamp else spec.circuit
+    options = spec.circuit.overridden(opamp=args.opamp, lowering=args.lowering)
     result = build(spec, tree=args.tree, options=options)
     print(
         f"validate: {spec.name}: {args.points} DC points in ngspice ...",
