@@ -122,17 +122,20 @@ class Output:
     terms: tuple[Term, ...]
 
 
-#: Largest coefficient ratio a resolver may need before it counts as unbuildable: resistor
-#: values span about 1 kOhm to 1 MOhm, so gains beyond a 1000:1 spread need extra stages.
+#: Coefficient ratio one summing junction spans with plain resistors (about 1 kOhm to 1 MOhm).
+#: A term further below its junction's largest is still buildable (the lowering drops it when
+#: negligible, scales signals or uses a T-network), but costs parts: the tree search counts it.
 MAX_GAIN_SPREAD = 1000.0
 
 
 @dataclass(frozen=True, slots=True)
 class Cost:
-    """What a resolver will cost as a circuit; compared in the order of the fields, after
-    a first test that the gain spread fits ``MAX_GAIN_SPREAD``.
+    """What a resolver will cost as a circuit; compared by ``key()``: wide terms first, then
+    the other fields in order.
 
     Attributes:
+        wide_terms: terms more than ``MAX_GAIN_SPREAD`` below the largest term of their
+            summing junction: each needs a T-network, a scaled signal or a dropped term.
         torque_terms: torque inputs summed into nodes (fan-out of the input signals; the paper
             builds each node from as few rows of the structure as it can).
         depth: rectifier stages in series, leaf to root (latency, error build-up).
@@ -147,8 +150,15 @@ class Cost:
     resistors: int
     gain_spread: float
     row_order: int
+    wide_terms: int = 0
 
-    def key(self) -> tuple[bool, int, int, int, float, int]:
+    def key(self) -> tuple[int, int, int, int, float, int]:
         spread = round(self.gain_spread, 9)
-        too_wide = spread > MAX_GAIN_SPREAD
-        return (too_wide, self.torque_terms, self.depth, self.resistors, spread, self.row_order)
+        return (
+            self.wide_terms,
+            self.torque_terms,
+            self.depth,
+            self.resistors,
+            spread,
+            self.row_order,
+        )

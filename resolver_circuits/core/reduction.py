@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from resolver_circuits.core.equations import Equation, EquationFinder
 from resolver_circuits.core.ir import (
+    MAX_GAIN_SPREAD,
     BiasInput,
     Cost,
     Node,
@@ -38,6 +39,7 @@ class Tally:
     argument_terms: int = 0
     row_order: int = 0
     spread: float = 1.0
+    wide: int = 0
 
     def __add__(self, other: Tally) -> Tally:
         return Tally(
@@ -45,11 +47,13 @@ class Tally:
             self.argument_terms + other.argument_terms,
             self.row_order + other.row_order,
             max(self.spread, other.spread),
+            self.wide + other.wide,
         )
 
 
 def tally_of(terms: tuple[Term, ...], scales: dict[int, float]) -> Tally:
-    """The gain spread of one summing junction: largest over smallest |coefficient|.
+    """The gain spread of one summing junction (largest over smallest |coefficient|) and its
+    terms more than ``MAX_GAIN_SPREAD`` below the largest.
 
     Each rectifier term is measured with its node's argument scaled to unit torque coefficients
     (``scales``: max |c| per node), since the circuit is free to choose each argument's scale.
@@ -59,7 +63,11 @@ def tally_of(terms: tuple[Term, ...], scales: dict[int, float]) -> Tally:
         * (scales[t.signal.node] if isinstance(t.signal, Rectified) else 1.0)
         for t in terms
     ]
-    return Tally(spread=max(sizes) / min(sizes) if sizes else 1.0)
+    if not sizes:
+        return Tally()
+    largest = max(sizes)
+    wide = sum(1 for x in sizes if x * MAX_GAIN_SPREAD < largest)
+    return Tally(spread=largest / min(sizes), wide=wide)
 
 
 @dataclass(frozen=True, slots=True)
@@ -161,4 +169,6 @@ def cost_of(structure: Structure, resolved: Resolved) -> Cost:
     for output in outputs:
         tally = tally + tally_of(output.terms, scales)
     resistors = tally.argument_terms + sum(len(o.terms) for o in outputs)
-    return Cost(tally.torque_terms, resolved.depth, resistors, tally.spread, tally.row_order)
+    return Cost(
+        tally.torque_terms, resolved.depth, resistors, tally.spread, tally.row_order, tally.wide
+    )

@@ -14,7 +14,15 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from resolver_circuits.core.ir import BiasInput, Node, Polarity, Rectified, Term, TorqueInput
+from resolver_circuits.core.ir import (
+    MAX_GAIN_SPREAD,
+    BiasInput,
+    Node,
+    Polarity,
+    Rectified,
+    Term,
+    TorqueInput,
+)
 from resolver_circuits.core.linalg import Scalar
 from resolver_circuits.core.numbers import format_decimal, format_scalar, to_json_number
 
@@ -278,7 +286,8 @@ def _markdown(resolver: Resolver, inline: bool) -> str:
     lines += [
         "",
         f"Cost: {c.torque_terms} torque terms, tree depth {c.depth}, {c.resistors} weighted terms, "
-        f"gain spread {format_scalar(c.gain_spread)}.",
+        f"gain spread {format_scalar(c.gain_spread)}"
+        + (f", {c.wide_terms} terms beyond {MAX_GAIN_SPREAD:.0f}:1." if c.wide_terms else "."),
     ]
     return "\n".join(lines) + "\n"
 
@@ -339,6 +348,7 @@ def to_json(resolver: Resolver) -> str:
             "depth": resolver.cost.depth,
             "resistors": resolver.cost.resistors,
             "gain_spread": float(f"{resolver.cost.gain_spread:.12g}"),
+            "wide_terms": resolver.cost.wide_terms,
         },
         "nodes": nodes,
         "outputs": {

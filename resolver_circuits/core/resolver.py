@@ -149,4 +149,5 @@ def _total(costs: list[Cost]) -> Cost:
         resistors=sum(c.resistors for c in costs),
         gain_spread=max(c.gain_spread for c in costs),
         row_order=sum(c.row_order for c in costs),
+        wide_terms=sum(c.wide_terms for c in costs),
     )

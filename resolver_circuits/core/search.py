@@ -6,14 +6,15 @@ up to ``EXHAUSTIVE_TENDONS`` tendons are searched exhaustively ((2m-3)!! trees: 
 Larger blocks are built greedily into a balanced tree: depth (rectifiers in series) is what
 grows error and latency with n, so each merge first keeps the tree shallow, then picks, as the
 paper does by hand, the pair whose joint equation uses the fewest structure rows, then the fewest
-terms and the smallest gain spread.
+terms and the smallest gain spread. A term far below its junction's largest (``Cost.wide_terms``)
+costs parts, never feasibility: it ranks first in both.
 """
 
 from __future__ import annotations
 
 from itertools import combinations
 
-from resolver_circuits.core.ir import MAX_GAIN_SPREAD, Cost
+from resolver_circuits.core.ir import Cost
 from resolver_circuits.core.reduction import Reducer, Resolved, cost_of
 from resolver_circuits.core.structure import Block, Structure
 from resolver_circuits.core.trees import Leaf, Split, Tree, all_trees
@@ -56,7 +57,7 @@ def _merge_rank(resolved: Resolved, reducer: Reducer, a: Tree, b: Tree) -> tuple
     parts = reducer.resolve(a).tally + reducer.resolve(b).tally
     own = resolved.tally
     return (
-        own.spread > MAX_GAIN_SPREAD,
+        own.wide - parts.wide,
         resolved.depth,
         own.torque_terms - parts.torque_terms,
         own.argument_terms - parts.argument_terms,
