@@ -138,6 +138,17 @@ def lower(
         techniques=tuple(sorted(uses, key=lambda u: (order[u.stage], u.technique.value))),
         dropped=designed.dropped,
         absolutes=tuple((name, nodes) for name, nodes in designed.absolutes.items() if nodes),
+        inverter_reasons=_reasons(the_plan),
+    )
+
+
+def _reasons(the_plan: Plan) -> tuple[tuple[str, str], ...]:
+    """Why each inverter is there, in stage order (the literal lowering's by construction)."""
+    given = dict(the_plan.reasons)
+    return tuple(
+        (j.name, given.get(j.name, "the equation as written needs this sign"))
+        for j in the_plan.junctions
+        if j.role is Role.INVERTER
     )
 
 

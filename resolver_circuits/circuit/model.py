@@ -71,12 +71,24 @@ class DroppedTerm:
         term: the weighted signal, in the resolver's notation (``0.00021 * -O+(x3)``).
         bound_n: worst-case change of any tendon force over the torque box, N.
         bound_pct_fs: the same in % of the force pins' full scale.
+        tendon_bounds_n: the worst-case change of each tendon force, N (tendon order).
     """
 
     stage: str
     term: str
     bound_n: float
     bound_pct_fs: float
+    tendon_bounds_n: tuple[float, ...] = ()
+
+
+def min_tension_bound_n(dropped: tuple[DroppedTerm, ...]) -> float:
+    """How far below zero a tendon force can read with zero bias because of the dropped terms:
+    minus the largest summed bound over the tendons (0 when nothing was dropped)."""
+    if not dropped:
+        return 0.0
+    count = max(len(d.tendon_bounds_n) for d in dropped)
+    totals = [sum(d.tendon_bounds_n[i] for d in dropped if d.tendon_bounds_n) for i in range(count)]
+    return -max(totals, default=0.0)
 
 
 class PartKind(enum.Enum):
@@ -208,6 +220,7 @@ class Circuit:
         dropped: terms left out, each with the bound of its effect.
         absolutes: where the default lowering forms each |x_k|: (stage, nodes k whose |x_k|
             its summing junction forms from the two branches of node k).
+        inverter_reasons: (inverter stage, why the plan needs it).
     """
 
     name: str
@@ -225,6 +238,7 @@ class Circuit:
     techniques: tuple[TechniqueUse, ...] = ()
     dropped: tuple[DroppedTerm, ...] = ()
     absolutes: tuple[tuple[str, tuple[int, ...]], ...] = ()
+    inverter_reasons: tuple[tuple[str, str], ...] = ()
 
     @property
     def subckt(self) -> str:

@@ -9,10 +9,11 @@ cheapest sound technique, tried in this order:
    change of any output per newton at that junction (a rectifier passes changes at most 1:1);
 2. **replan** the junction without its weakest input, from other signals (exact; kept only
    when it fits and cancels no more than allowed, see ``circuit.cancellation``);
-3. **scale**: lower the volts per newton of some internal signals, chosen jointly for the whole
-   circuit by a linear program in log space, so that every junction fits; no signal goes below
-   ``MIN_SWING_FRACTION`` of full scale (op-amp offsets must not dominate it), and a junction
-   that no scaling can fit keeps its full-scale ratios;
+3. **scale**: lower the volts per newton of some internal signals (rectifier branches, summer
+   and inverter outputs: an inverter then becomes an attenuation stage), chosen jointly for the
+   whole circuit by a linear program in log space, so that every junction fits; no signal goes
+   below ``MIN_SWING_FRACTION`` of full scale (op-amp offsets must not dominate it), and a
+   junction that no scaling can fit keeps its full-scale ratios;
 4. **T-network**: what is still beyond the range becomes a T-network input
    (``circuit.junctions``), ``R_eq = R1 + R2 + R1 R2 / R3``, reaching about 1e6:1.
 
@@ -121,7 +122,10 @@ def drop_negligible(
             current = current.with_inputs(tuple(i for i in current.inputs if i[0] != source))
             bound = float(np.max(effect))
             term = f"{format_decimal(weight)}*({source_text(structure, source)})"
-            dropped.append(DroppedTerm(junction.name, term, bound, 100.0 * bound / full_scale_n))
+            per_tendon = tuple(float(x) for x in effect)
+            dropped.append(
+                DroppedTerm(junction.name, term, bound, 100.0 * bound / full_scale_n, per_tendon)
+            )
         if current != junction:
             plan = plan.replace(position, current)
             count = len(junction.inputs) - len(current.inputs)
@@ -175,22 +179,34 @@ def fit_scales(
     if not scaled:
         return scaling, ()
     fitted = scaling.with_volts(scaled)
+    relieved = [
+        j for j in plan.junctions if spread(j, scaling) > limit and spread(j, fitted) <= limit
+    ]
     uses = []
     for junction in plan.junctions:
         own = [s for s in junction.outputs if s in scaled]
+        readers = [j.name for j in relieved if any(s in own for s, _ in j.inputs)]
         if own:
             detail = ", ".join(
                 f"{source_text(structure, s)} at {fitted.swing_v(s):.2f} V peak" for s in own
             )
+            if junction.role is Role.INVERTER:
+                source = junction.inputs[0][0]
+                gain = fitted.volts[junction.outputs[0]] / fitted.volts[source]
+                detail += f" (gain {gain:.3g}: an attenuation stage)"
+            if readers:
+                detail += "; lets " + ", ".join(readers) + " fit"
             uses.append(TechniqueUse(junction.name, Technique.SCALED, detail))
     return fitted, tuple(uses)
 
 
 class _LogProblem:
-    """The scaling LP: log10 volts-per-newton of every free signal (rectifier branches and
-    summer outputs), per junction the log range of its resistances and its excess over the
-    allowed range; minimise the summed excess of the junctions that can fit, then keep
-    signals as large as possible."""
+    """The scaling LP: log10 volts-per-newton of every internal signal (rectifier branches,
+    summer and inverter outputs, each at most at its full scale), per junction the log range
+    of its resistances and its excess over the allowed range; minimise the summed excess of
+    the junctions that can fit, then keep signals as large as possible. An inverter whose
+    output runs at another scale than its input becomes an attenuation (or gain) stage at no
+    extra op-amp."""
 
     def __init__(
         self, plan: Plan, scaling: Scaling, options: CircuitOptions, log_limit: float
@@ -199,19 +215,14 @@ class _LogProblem:
         self.variables: dict[Source, int] = {}
         self.bounds: list[tuple[float, float]] = []
         for junction in plan.junctions:
-            if junction.role in (Role.NODE, Role.SUMMER):
+            if junction.role is not Role.OUTPUT:
                 for out in junction.outputs:
                     top = math.log10(scaling.volts[out])
                     self.variables[out] = len(self.bounds)
                     self.bounds.append((top + math.log10(MIN_SWING_FRACTION), top))
-        self.ties = {
-            j.outputs[0]: j.inputs[0][0] for j in plan.junctions if j.role is Role.INVERTER
-        }
         self.allowed = {j.name: log_limit for j in plan.junctions}
 
     def _term(self, source: Source) -> tuple[int | None, float]:
-        while source in self.ties:
-            source = self.ties[source]
         if source in self.variables:
             return self.variables[source], 0.0
         return None, math.log10(self.scaling.volts[source])

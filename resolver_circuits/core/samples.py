@@ -93,7 +93,8 @@ def seeded_structure(kind: str, seed: int, n: int) -> Structure:
         radii: list[float] | None = None
         if kind == "routing":
             matrix: list[list[int]] | list[list[float]] | None = routing_matrix(rng, n)
-            radii = rng.uniform(0.003, 0.05, n).tolist()
+            if matrix is not None:
+                radii = rng.uniform(0.003, 0.05, n).tolist()
         elif kind == "moment-arms":
             matrix = moment_arm_matrix(rng, n)
         else:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from resolver_circuits.circuit.lower import design, lower
-from resolver_circuits.circuit.model import Circuit, is_t_network
+from resolver_circuits.circuit.model import Circuit, is_t_network, min_tension_bound_n
 from resolver_circuits.circuit.nominal import NominalError, nominal_error, tolerance_error
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
@@ -155,6 +155,7 @@ def _circuit_document(result: Build) -> dict[str, Any]:
         },
         "lowering": c.lowering.value,
         "inverters": list(summary.inverters),
+        "inverter_reasons": [{"stage": name, "reason": why} for name, why in c.inverter_reasons],
         "techniques": [
             {"stage": u.stage, "technique": u.technique.value, "detail": u.detail}
             for u in c.techniques
@@ -196,7 +197,7 @@ def _dropped_document(c: Circuit) -> dict[str, Any]:
         "rule": "a term is left out only when the summed worst-case effect of every dropped "
         "term on each tendon output over the torque box stays below a tenth of the nominal "
         f"design budget ({NOMINAL_BUDGET_PCT_FS}% FS, half the ideal-model goal)",
-        "min_tension_bound_n": _round(-sum(d.bound_n for d in c.dropped)),
+        "min_tension_bound_n": _round(min_tension_bound_n(c.dropped)),
         "terms": [
             {
                 "stage": d.stage,
@@ -253,7 +254,7 @@ def _technique_lines(c: Circuit) -> list[str]:
         lines += ["", "Wide coefficient spreads:", ""]
         lines += [f"- {u.stage}: {u.technique.value}, {u.detail}" for u in c.techniques]
     if c.dropped:
-        bound = sum(d.bound_n for d in c.dropped)
+        bound = -min_tension_bound_n(c.dropped)
         lines += [
             "",
             f"Terms left out (each below {DROP_LIMIT_PCT_FS}% FS on every output, together too):",

@@ -1,0 +1,129 @@
+"""Build benchmark: per n, how many seeded structures build, and what the circuits cost.
+
+For each n, ``--count`` structures (default 100) from ``resolver_circuits.core.samples``,
+cycling the kinds by seed (``routing``: paper-like -1/0/+1 routings with random pulley radii;
+``moment-arms``: such routings with measured moment arms of 6-14 mm, radii 1; ``real``: real
+matrices rounded to two decimals, h_min / h_max >= 0.05). Each is built with ``build`` (the
+default lowering, TL07x options); the table gives the build success rate, op-amps against
+2n + 1 (the inverters are the difference), resistors, how often each wide-spread technique was
+used, the nominal design error and the build time (median and worst, one process per core).
+
+Run: ``.venv/bin/python benchmarks/bench_build.py`` (``--quick``: 10 structures per n up to
+n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+from resolver_circuits.core.samples import SAMPLE_KINDS, seeded_structure
+from resolver_circuits.errors import ResolverCircuitsError
+from resolver_circuits.hardware.bundle import build
+from resolver_circuits.spec import Spec
+
+TECHNIQUES = ("t-network", "scaled", "replanned", "dropped")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One structure's build: None fields when it failed (``reason`` says why)."""
+
+    kind: str
+    n: int
+    seed: int
+    reason: str
+    opamps: int
+    inverters: int
+    resistors: int
+    techniques: tuple[tuple[str, int], ...]
+    nominal_pct_fs: float
+    seconds: float
+
+
+def sample_spec(kind: str, seed: int, n: int) -> Spec:
+    """The benchmark's spec of one seeded structure: 5 N at each t_j for routings (whose
+    radii are random), 0.5 N*m at each joint for moment arms and real matrices (radii 1)."""
+    structure = seeded_structure(kind, seed, n)
+    box = tuple(5.0 * r for r in structure.radii) if kind == "routing" else (0.5,) * n
+    return Spec(structure, max_torque_nm=box)
+
+
+def build_one(job: tuple[str, int, int]) -> Row:
+    kind, seed, n = job
+    spec = sample_spec(kind, seed, n)
+    started = time.perf_counter()
+    try:
+        result = build(spec)
+    except ResolverCircuitsError as error:
+        return Row(kind, n, seed, str(error), 0, 0, 0, (), 0.0, time.perf_counter() - started)
+    seconds = time.perf_counter() - started
+    summary = result.circuit.summary
+    used = Counter(u.technique.value for u in result.circuit.techniques)
+    return Row(
+        kind,
+        n,
+        seed,
+        "",
+        summary.opamps,
+        len(summary.inverters),
+        summary.resistors,
+        tuple(sorted(used.items())),
+        result.nominal.max_pct_fs,
+        seconds,
+    )
+
+
+def _line(n: int, rows: list[Row]) -> str:
+    built = [r for r in rows if not r.reason]
+    if not built:
+        return f"| {n} | 0 of {len(rows)} | | | | | | | |"
+    used = Counter[str]()
+    for row in built:
+        used.update({t: 1 for t, _ in row.techniques})
+    techniques = ", ".join(f"{t} {used[t]}" for t in TECHNIQUES if used[t]) or "none"
+    times = [r.seconds for r in built]
+    return (
+        f"| {n} | {len(built)} of {len(rows)} "
+        f"| {statistics.mean(r.opamps for r in built):.1f} "
+        f"(max {max(r.opamps for r in built)}) vs {2 * n + 1} "
+        f"| {statistics.mean(r.inverters for r in built):.1f} "
+        f"| {statistics.mean(r.resistors for r in built):.0f} "
+        f"| {techniques} "
+        f"| {max(r.nominal_pct_fs for r in built):.4f} "
+        f"| {statistics.median(times):.2f} / {max(times):.1f} |"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="10 structures per n, n <= 8")
+    parser.add_argument("--count", type=int, default=100, help="structures per n")
+    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
+    parser.add_argument("--n", default="2-12", help="range of n, e.g. 2-12")
+    args = parser.parse_args()
+    low, high = (int(x) for x in args.n.split("-"))
+    count = 10 if args.quick else args.count
+    high = min(high, 8) if args.quick else high
+    print(
+        "| n | built | op-amps (mean, max) vs 2n+1 | inverters | resistors "
+        "| structures using each technique | nominal error max (% FS) | build s (median / max) |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    failures: list[Row] = []
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        for n in range(low, high + 1):
+            jobs = [(SAMPLE_KINDS[seed % len(SAMPLE_KINDS)], seed, n) for seed in range(count)]
+            rows = list(pool.map(build_one, jobs))
+            failures += [r for r in rows if r.reason]
+            print(_line(n, rows), flush=True)
+    for row in failures:
+        print(f"failed: {row.kind} n={row.n} seed={row.seed}: {row.reason}")
+
+
+if __name__ == "__main__":
+    main()
