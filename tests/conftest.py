@@ -12,8 +12,8 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from resolver_circuits import Structure, builtin
-from resolver_circuits.core.samples import controllable_matrix, routing_matrix
-from resolver_circuits.spec import BUILTINS
+from resolver_circuits.core.samples import controllable_matrix, routing_matrix, seeded_structure
+from resolver_circuits.spec import BUILTINS, Spec
 
 settings.register_profile("deterministic", derandomize=True, database=None, deadline=None)
 settings.load_profile("deterministic")
@@ -57,12 +57,13 @@ def routing_structures(draw: st.DrawFn, max_joints: int = 8) -> Structure:
 def seeded_routing(seed: int, n: int) -> Structure:
     """A deterministic random routing like the paper's (entries -1, 0, +1, random radii): the
     first controllable one the seeded generator draws."""
-    rng = np.random.default_rng(seed)
-    while True:
-        rows = routing_matrix(rng, n)
-        if rows is None:
-            continue
-        try:
-            return Structure(rows, rng.uniform(0.003, 0.05, n).tolist())
-        except ValueError:
-            continue
+    return seeded_structure("routing", seed, n)
+
+
+def sample_spec(kind: str, seed: int, n: int) -> Spec:
+    """A seeded structure of ``core.samples`` with a torque box: 5 N at each t_j for routings
+    (random radii), 0.5 N*m at each joint for moment arms and real matrices (radii 1), as
+    ``benchmarks/bench_build.py`` builds them."""
+    structure = seeded_structure(kind, seed, n)
+    box = tuple(5.0 * r for r in structure.radii) if kind == "routing" else (0.5,) * n
+    return Spec(structure, max_torque_nm=box)

@@ -8,12 +8,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from resolver_circuits.core.samples import SAMPLE_KINDS
 from resolver_circuits.hardware.bundle import Build, build
 from resolver_circuits.parts.opamps import OPAMP_NAMES, opamp
 from resolver_circuits.spec import BUILTINS, Spec, builtin
 from resolver_circuits.spice.runner import NgspiceSession, operating_points
 from resolver_circuits.validation.points import validation_points
-from tests.conftest import seeded_routing
+from tests.conftest import sample_spec, seeded_routing
 
 pytestmark = pytest.mark.spice
 
@@ -61,3 +62,35 @@ def test_random_routings_meet_the_dc_goals(seed: int, n: int, session: NgspiceSe
     for model in ("ideal", "tl07x"):
         result = build(spec, options=replace(spec.circuit, opamp=model))
         assert dc_error_pct_fs(result, session, count=300) <= opamp(model).dc_goal_pct_fs, model
+
+
+def _meets_the_goals(spec: Spec, session: NgspiceSession, lowering: str = "folded") -> None:
+    """Ideal model within 0.01% FS, TL07x-class within 0.25% FS (``parts.opamps``)."""
+    for model in ("ideal", "tl07x"):
+        options = replace(spec.circuit, opamp=model, lowering=lowering)
+        result = build(spec, options=options)
+        assert dc_error_pct_fs(result, session, count=300) <= opamp(model).dc_goal_pct_fs, model
+
+
+@pytest.mark.parametrize(("kind", "seed", "n"), [("moment-arms", 0, 3), ("real", 1, 5)])
+def test_measured_and_real_structures_meet_the_dc_goals(
+    kind: str, seed: int, n: int, session: NgspiceSession
+) -> None:
+    _meets_the_goals(sample_spec(kind, seed, n), session)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [2, 4, 6, 8])
+@pytest.mark.parametrize("kind", SAMPLE_KINDS)
+def test_seeded_structures_up_to_eight_joints_meet_the_dc_goals(
+    kind: str, n: int, session: NgspiceSession
+) -> None:
+    for seed in (10 + n, 20 + n):
+        _meets_the_goals(sample_spec(kind, seed, n), session)
+
+
+@pytest.mark.parametrize(
+    "name", ["fully-coupled", *(pytest.param(b, marks=pytest.mark.slow) for b in BUILTINS[:3])]
+)
+def test_direct_lowering_meets_the_dc_goals(name: str, session: NgspiceSession) -> None:
+    _meets_the_goals(builtin(name), session, lowering="direct")

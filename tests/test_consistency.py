@@ -7,14 +7,14 @@ schematic layout's own geometry (wires, labels, terminals), never from SVG text.
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import replace
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 
 from resolver_circuits import builtin, derive
 from resolver_circuits.circuit.lower import lower
 from resolver_circuits.circuit.model import Circuit, PartKind
-from resolver_circuits.errors import CircuitError
 from resolver_circuits.hardware.bom import bom_rows
 from resolver_circuits.hardware.netlist import write_netlist
 from resolver_circuits.hardware.schematic.check import drawn_terminals, model_terminals
@@ -22,7 +22,7 @@ from resolver_circuits.hardware.schematic.draw import sheet_drawing
 from resolver_circuits.hardware.schematic.geometry import OpampSymbol, PackageBox, TwoTerminal, Wire
 from resolver_circuits.hardware.schematic.layout import layout_schematic
 from resolver_circuits.spec import BUILTINS, Spec
-from tests.conftest import controllable_structures
+from tests.conftest import controllable_structures, sample_spec
 
 
 def _netlist_parts(circuit: Circuit) -> Counter[str]:
@@ -103,11 +103,23 @@ def test_random_structures_agree(structure: object) -> None:
 
     assert isinstance(structure, Structure)
     spec = Spec(structure, max_torque_nm=(0.05,) * structure.n_joints)
-    try:
-        circuit = lower(derive(structure), spec)
-    except CircuitError:
-        assume(False)  # no resistor range fits this structure: nothing to draw
-        raise
+    circuit = lower(derive(structure), spec)  # every controllable structure builds
+    _check(circuit)
+    _check_diodes(circuit)
+
+
+@pytest.mark.parametrize(
+    ("kind", "seed", "n", "lowering"),
+    [("moment-arms", 17, 3, "folded"), ("real", 4, 3, "direct"), ("routing", 1, 4, "direct")],
+)
+def test_t_networks_and_the_direct_lowering_agree(
+    kind: str, seed: int, n: int, lowering: str
+) -> None:
+    """A T-network input (its shunt to ground) and the literal lowering's summers and
+    rectifiers are drawn, listed and netlisted part for part and net for net."""
+    spec = sample_spec(kind, seed, n)
+    circuit = lower(derive(spec.structure), spec, replace(spec.circuit, lowering=lowering))
+    assert lowering == "direct" or circuit.summary.t_networks > 0
     _check(circuit)
     _check_diodes(circuit)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from itertools import combinations
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from resolver_circuits.hardware.schematic.geometry import (
 )
 from resolver_circuits.hardware.schematic.layout import MAX_HEIGHT, MAX_WIDTH
 from resolver_circuits.spec import BUILTINS, Spec
+from tests.conftest import sample_spec
 
 
 def _circuit(name: str = "fully-coupled") -> Circuit:
@@ -65,6 +67,20 @@ def test_nothing_overlaps(name: str) -> None:
         boxes = _boxes(sheet)
         clashes = [(a, b) for (a, ba), (b, bb) in combinations(boxes, 2) if ba.overlaps(bb)]
         assert clashes == []
+
+
+@pytest.mark.parametrize(
+    ("kind", "seed", "n", "lowering"),
+    [("moment-arms", 17, 3, "folded"), ("real", 4, 3, "direct")],
+)
+def test_t_networks_and_direct_stages_do_not_overlap(
+    kind: str, seed: int, n: int, lowering: str
+) -> None:
+    spec = sample_spec(kind, seed, n)
+    circuit = lower(derive(spec.structure), spec, replace(spec.circuit, lowering=lowering))
+    for sheet in layout_schematic(circuit).sheets:
+        boxes = _boxes(sheet)
+        assert [(a, b) for (a, ba), (b, bb) in combinations(boxes, 2) if ba.overlaps(bb)] == []
 
 
 @pytest.mark.slow

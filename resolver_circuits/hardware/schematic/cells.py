@@ -34,7 +34,9 @@ INPUT_SPAN = 5.0
 """Length of an input row, label tip to bus (room for a series pair)."""
 TITLE_LINE = 0.45
 SHUNT_SPAN = 1.3
-"""Length of each shunt part of a T-network input, down from its mid node."""
+"""Length of each shunt part of a T-network input, down from its mid node ..."""
+SHUNT_DROP = 0.8
+"""... after a wire this long."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,9 +69,11 @@ class _Items:
         down to ground; returns how far below the row the shunt reaches."""
         self.row(group[:2], a, b)
         mid = _lerp(a, b, 0.5)
-        depth = SHUNT_SPAN * (len(group) - 2)
+        top = (mid[0], round(mid[1] - SHUNT_DROP, 4))  # clear of the arms' value labels
+        self.wire(self.circuit.part(group[0]).nets[1], mid, top)
+        depth = SHUNT_DROP + SHUNT_SPAN * (len(group) - 2)
         bottom = (mid[0], round(mid[1] - depth, 4))
-        self.row(group[2:], mid, bottom)
+        self.row(group[2:], top, bottom)
         self.items.append(Ground(bottom))
         return depth + 0.5
 
