@@ -72,7 +72,10 @@ def _meets_the_goals(spec: Spec, session: NgspiceSession, lowering: str = "folde
         assert dc_error_pct_fs(result, session, count=300) <= opamp(model).dc_goal_pct_fs, model
 
 
-@pytest.mark.parametrize(("kind", "seed", "n"), [("moment-arms", 0, 3), ("real", 1, 5)])
+@pytest.mark.parametrize(
+    ("kind", "seed", "n"),
+    [("moment-arms", 0, 3), pytest.param("real", 1, 5, marks=pytest.mark.slow)],
+)
 def test_measured_and_real_structures_meet_the_dc_goals(
     kind: str, seed: int, n: int, session: NgspiceSession
 ) -> None:

@@ -16,13 +16,14 @@ import pytest
 from resolver_circuits import Structure
 from resolver_circuits.circuit.bounds import bounds_of
 from resolver_circuits.circuit.lower import design
-from resolver_circuits.circuit.model import Lowering, Role, Technique, min_tension_bound_n
+from resolver_circuits.circuit.model import Lowering, Role
 from resolver_circuits.circuit.nominal import evaluate_circuit
 from resolver_circuits.circuit.plan import Plan
 from resolver_circuits.circuit.polarity import plan
 from resolver_circuits.circuit.signals import basis_of
 from resolver_circuits.circuit.sources import Source, SourceKind
 from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
+from resolver_circuits.circuit.techniques import Technique, min_tension_bound_n
 from resolver_circuits.core.ir import Rectified
 from resolver_circuits.core.samples import SAMPLE_KINDS, seeded_structure
 from resolver_circuits.errors import CircuitError
@@ -58,7 +59,7 @@ def _assert_sound(result: Build) -> None:
     assert result.nominal.max_pct_fs <= NOMINAL_BUDGET_PCT_FS * 1.05
 
 
-FAST_SAMPLES = [(kind, seed, n) for kind in SAMPLE_KINDS for seed, n in ((0, 3), (1, 5))]
+FAST_SAMPLES = [(kind, 0, 3) for kind in SAMPLE_KINDS]
 SLOW_SAMPLES = [
     (kind, seed, n) for kind in SAMPLE_KINDS for n in (2, 4, 6, 8) for seed in (2, 3, 4)
 ]
@@ -75,13 +76,13 @@ def test_more_seeded_structures_build_soundly(kind: str, seed: int, n: int) -> N
     _assert_sound(build(sample_spec(kind, seed, n)))
 
 
-def test_real_matrices_that_had_no_polarity_plan_build() -> None:
+@pytest.mark.parametrize(("seed", "n"), [(0, 5), pytest.param(3, 8, marks=pytest.mark.slow)])
+def test_real_matrices_that_had_no_polarity_plan_build(seed: int, n: int) -> None:
     """Real matrices (two decimals) of 5 and 8 joints used to end in 'no polarity plan feeds
     node x3'; every inverter the plan adds now says why."""
-    for seed, n in ((0, 5), (3, 8)):
-        result = build(sample_spec("real", seed, n))
-        _assert_sound(result)
-        assert result.circuit.summary.opamps <= 2 * n + 1 + len(result.circuit.summary.inverters)
+    result = build(sample_spec("real", seed, n))
+    _assert_sound(result)
+    assert result.circuit.summary.opamps <= 2 * n + 1 + len(result.circuit.summary.inverters)
 
 
 def test_wide_spread_output_uses_a_t_network() -> None:

@@ -57,6 +57,23 @@ def spread(junction: Junction, scaling: Scaling) -> float:
     return max(values) / min(values)
 
 
+def common_scale(values: list[float], options: CircuitOptions) -> float:
+    """rho: the smallest value at the target (lower when the largest would pass the maximum,
+    down to ``MIN_OHM``), nudged so the values within range land best on the E-series."""
+    r_max = options.resistor_max_ohm
+    rho = options.resistor_target_ohm / min(values)
+    if max(values) * rho > r_max:  # shift down, toward the minimum
+        rho = max(r_max / max(values), MIN_OHM / min(values))
+    plain = [v for v in values if v * rho <= r_max * (1 + 1e-9)]
+    rho *= best_scale(
+        options.resistor_series,
+        [v * rho for v in plain],
+        options.pair_threshold,
+        options.series_pairs,
+    )
+    return min(rho, r_max / max(plain))
+
+
 def junction_values(
     junction: Junction, scaling: Scaling, options: CircuitOptions
 ) -> JunctionValues:
@@ -67,45 +84,28 @@ def junction_values(
     """
     inputs, feedback = relative_values(junction, scaling)
     everything = inputs + feedback
-    r_max = options.resistor_max_ohm
-    rho = options.resistor_target_ohm / min(everything)
-    if max(everything) * rho > r_max:  # shift down, toward the minimum
-        rho = max(r_max / max(everything), MIN_OHM / min(everything))
-    plain = [v for v in everything if v * rho <= r_max * (1 + 1e-9)]
-    rho *= best_scale(
-        options.resistor_series,
-        [v * rho for v in plain],
-        options.pair_threshold,
-        options.series_pairs,
-    )
-    if max(plain) * rho > r_max:
-        rho = r_max / max(plain)
-
+    r_max, series = options.resistor_max_ohm, options.resistor_series
+    rho = common_scale(everything, options)
+    ratio = f"{max(everything) / min(everything):.0f}:1 resistor ratio"
     if max(feedback) * rho > r_max * (1 + 1e-9):
         raise CircuitError(
-            f"stage {junction.name} needs a {max(everything) / min(everything):.0f}:1 resistor "
-            f"ratio, beyond {MIN_OHM:.0f}..{r_max:.0f} Ohm (its feedback resistor would be "
-            f"{format_ohm(max(feedback) * rho)}); raise circuit.resistor_max_ohm or force "
-            "another tree (--tree)"
+            f"stage {junction.name} needs a {ratio}, beyond {MIN_OHM:.0f}..{r_max:.0f} Ohm (its "
+            f"feedback resistor would be {format_ohm(max(feedback) * rho)}); raise "
+            "circuit.resistor_max_ohm or force another tree (--tree)"
         )
 
     def make(value: float) -> Realised:
-        return realise(
-            options.resistor_series, value * rho, options.pair_threshold, options.series_pairs
-        )
+        return realise(series, value * rho, options.pair_threshold, options.series_pairs)
 
     def make_input(value: float) -> Realised | TNetwork:
         if value * rho <= r_max * (1 + 1e-9):
             return make(value)
-        network = t_network(
-            options.resistor_series, value * rho, r_max, MIN_OHM, options.pair_threshold
-        )
+        network = t_network(series, value * rho, r_max, MIN_OHM, options.pair_threshold)
         if network is None:
-            ratio = max(everything) / min(everything)
             raise CircuitError(
-                f"stage {junction.name} needs a {ratio:.0f}:1 resistor ratio, beyond "
-                f"{MIN_OHM:.0f}..{r_max:.0f} Ohm even with a T-network; "
-                "raise circuit.resistor_max_ohm or force another tree (--tree)"
+                f"stage {junction.name} needs a {ratio}, beyond {MIN_OHM:.0f}..{r_max:.0f} Ohm "
+                "even with a T-network; raise circuit.resistor_max_ohm or force another tree "
+                "(--tree)"
             )
         return network
 

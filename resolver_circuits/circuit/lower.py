@@ -16,17 +16,7 @@ from resolver_circuits.circuit.bounds import bounds_of
 from resolver_circuits.circuit.direct import direct_plan
 from resolver_circuits.circuit.interface import Interface, SignalPin
 from resolver_circuits.circuit.junctions import junction_values
-from resolver_circuits.circuit.model import (
-    VCC,
-    VEE,
-    Circuit,
-    DroppedTerm,
-    Lowering,
-    Role,
-    Stage,
-    Technique,
-    TechniqueUse,
-)
+from resolver_circuits.circuit.model import VCC, VEE, Circuit, Lowering, Role, Stage
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.packages import allocate
 from resolver_circuits.circuit.plan import Junction, Plan
@@ -36,6 +26,7 @@ from resolver_circuits.circuit.signals import basis_of
 from resolver_circuits.circuit.sources import source_net, source_text
 from resolver_circuits.circuit.spread import fit
 from resolver_circuits.circuit.stages import Parts, build_stage
+from resolver_circuits.circuit.techniques import DroppedTerm, Technique, TechniqueUse
 from resolver_circuits.circuit.values import format_ohm
 from resolver_circuits.core.render import TEXT, equation_lines
 from resolver_circuits.core.resolver import Resolver
@@ -105,17 +96,7 @@ def lower(
     structure = resolver.structure
     headroom = opamp(options.opamp).headroom_v
     parts = Parts()
-    lines = equation_lines(resolver, TEXT, inline=False)
-    levels = _levels(the_plan)
-    stages, uses = [], list(designed.techniques)
-    for junction in the_plan.junctions:
-        values = junction_values(junction, scaling, options)
-        stage = build_stage(structure, junction, values, scaling, parts, levels[junction.name])
-        text = _equation(resolver, junction, lines, designed.absolutes.get(junction.name, ()))
-        stages.append(replace(stage, equation=text))
-        for source, network in values.t_networks:
-            detail = f"input {source_net(structure, source)}: R_eq {format_ohm(network.ohm)}"
-            uses.append(TechniqueUse(junction.name, Technique.T_NETWORK, detail))
+    stages, uses = _stages(resolver, designed, options, parts)
     _check_swing(stages, options.supply_v, headroom)
     sections, packaged = allocate(stages, parts.parts, options.package, options.opamp)
     links = tuple((f"f_{t}", f"xi_{t}") for t in structure.tendons) if spec.motors else ()
@@ -140,6 +121,25 @@ def lower(
         absolutes=tuple((name, nodes) for name, nodes in designed.absolutes.items() if nodes),
         inverter_reasons=_reasons(the_plan),
     )
+
+
+def _stages(
+    resolver: Resolver, designed: Design, options: CircuitOptions, parts: Parts
+) -> tuple[list[Stage], list[TechniqueUse]]:
+    """Every junction's values, parts and stage, with the T-networks used on the way."""
+    structure, scaling = resolver.structure, designed.scaling
+    lines = equation_lines(resolver, TEXT, inline=False)
+    levels = _levels(designed.plan)
+    stages, uses = [], list(designed.techniques)
+    for junction in designed.plan.junctions:
+        values = junction_values(junction, scaling, options)
+        stage = build_stage(structure, junction, values, scaling, parts, levels[junction.name])
+        text = _equation(resolver, junction, lines, designed.absolutes.get(junction.name, ()))
+        stages.append(replace(stage, equation=text))
+        for source, network in values.t_networks:
+            detail = f"input {source_net(structure, source)}: R_eq {format_ohm(network.ohm)}"
+            uses.append(TechniqueUse(junction.name, Technique.T_NETWORK, detail))
+    return stages, uses
 
 
 def _reasons(the_plan: Plan) -> tuple[tuple[str, str], ...]:

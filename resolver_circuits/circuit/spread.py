@@ -32,12 +32,13 @@ from scipy.sparse import coo_matrix
 from resolver_circuits.circuit.bounds import Bounds
 from resolver_circuits.circuit.cancellation import MAX_CANCELLATION, cancellation, junction_peak
 from resolver_circuits.circuit.junctions import MIN_OHM, relative_values, spread
-from resolver_circuits.circuit.model import DroppedTerm, Role, Technique, TechniqueUse
+from resolver_circuits.circuit.model import Role
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.plan import Junction, Plan, replan
 from resolver_circuits.circuit.scaling import Scaling
 from resolver_circuits.circuit.signals import Basis
 from resolver_circuits.circuit.sources import Source, source_text
+from resolver_circuits.circuit.techniques import DroppedTerm, Technique, TechniqueUse
 from resolver_circuits.core.numbers import format_decimal
 from resolver_circuits.core.structure import Structure
 

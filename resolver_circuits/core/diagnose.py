@@ -44,7 +44,7 @@ def report(s: Structure) -> Report:
 
 
 def _matrix_lines(s: Structure) -> list[str]:
-    cells = [[format_scalar(x) for x in row] for row in s.matrix]
+    cells = [[format_scalar(x, not s.paper_style) for x in row] for row in s.matrix]
     width = max(len(c) for c in [*s.tendons, *(x for row in cells for x in row)])
     label = max(len(j) for j in s.joints)
     header = " " * (label + 3) + " ".join(t.rjust(width) for t in s.tendons) + "    radius"
@@ -62,7 +62,7 @@ def _block_lines(s: Structure, joints: Sequence[int], tendons: Sequence[int]) ->
     weakest = min(tendons, key=lambda j: float(s.h[j]))
     return [
         f"block joints [{joint_names}] x tendons [{tendon_names}]: rank {len(joints)} of "
-        f"{len(joints)} (full), h = {format_vector(h)} (all > 0)",
+        f"{len(joints)} (full), h = {format_vector(h, not s.paper_style)} (all > 0)",
         f"  the bias adds h_i * delta to tendon i; smallest pretension share: "
         f"{s.tendons[weakest]} = {float(s.h[weakest]):.4g} of the largest",
     ]

@@ -14,10 +14,11 @@ from typing import Any
 import numpy as np
 
 from resolver_circuits.circuit.lower import design, lower
-from resolver_circuits.circuit.model import Circuit, is_t_network, min_tension_bound_n
+from resolver_circuits.circuit.model import Circuit, is_t_network
 from resolver_circuits.circuit.nominal import NominalError, nominal_error, tolerance_error
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
+from resolver_circuits.circuit.techniques import min_tension_bound_n
 from resolver_circuits.core.resolver import Resolver, derive
 from resolver_circuits.hardware.netlist import write_netlist
 from resolver_circuits.spec import Spec
