@@ -12,6 +12,7 @@ maximum becomes a T-network.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from resolver_circuits.circuit.options import CircuitOptions
@@ -30,6 +31,8 @@ from resolver_circuits.errors import CircuitError
 
 #: No resistor below this (op-amp output drive and input loading).
 MIN_OHM = 1e3
+#: How far past the maximum an input may land once it follows its feedback's realised value.
+FOLLOW_SLACK = 1e-3
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,10 +46,22 @@ class JunctionValues:
     def t_networks(self) -> tuple[tuple[Source, TNetwork], ...]:
         return tuple((s, r) for s, r in self.inputs if isinstance(r, TNetwork))
 
+    def output_gains(self) -> tuple[float, ...]:
+        """Relative error of each driven signal's realised scale: a rectifier branch's is its
+        feedback resistor's (downstream junctions compensate it); a single-feedback stage's
+        inputs followed its feedback, so its output is as designed."""
+        if len(self.feedback) == 1:
+            return (0.0,)
+        return tuple(r.error for r in self.feedback)
 
-def relative_values(junction: Junction, scaling: Scaling) -> tuple[list[float], list[float]]:
-    """Input and feedback resistances up to one common factor."""
-    inputs = [scaling.volts_per_newton(s) / w for s, w in junction.inputs]
+
+def relative_values(
+    junction: Junction, scaling: Scaling, gains: Mapping[Source, float] | None = None
+) -> tuple[list[float], list[float]]:
+    """Input and feedback resistances up to one common factor; ``gains``: the relative error
+    of each source's realised scale (an upstream branch's feedback resistor), compensated."""
+    gains = gains or {}
+    inputs = [scaling.volts_per_newton(s) * (1 + gains.get(s, 0.0)) / w for s, w in junction.inputs]
     return inputs, [scaling.volts_per_newton(o) for o in junction.outputs]
 
 
@@ -75,14 +90,19 @@ def common_scale(values: list[float], options: CircuitOptions) -> float:
 
 
 def junction_values(
-    junction: Junction, scaling: Scaling, options: CircuitOptions
+    junction: Junction,
+    scaling: Scaling,
+    options: CircuitOptions,
+    gains: Mapping[Source, float] | None = None,
 ) -> JunctionValues:
-    """Realise one junction's resistors (see the module docstring).
+    """Realise one junction's resistors (see the module docstring). The feedback is realised
+    first; with one feedback resistor the input targets follow its realised value, so the
+    junction's ratios are as designed up to the inputs' own matching.
 
     Raises:
         CircuitError: a resistance is beyond even a T-network's reach; names the stage.
     """
-    inputs, feedback = relative_values(junction, scaling)
+    inputs, feedback = relative_values(junction, scaling, gains)
     everything = inputs + feedback
     r_max, series = options.resistor_max_ohm, options.resistor_series
     rho = common_scale(everything, options)
@@ -98,7 +118,7 @@ def junction_values(
         return realise(series, value * rho, options.pair_threshold, options.series_pairs)
 
     def make_input(value: float) -> Realised | TNetwork:
-        if value * rho <= r_max * (1 + 1e-9):
+        if value * rho <= r_max * (1 + FOLLOW_SLACK):  # within the range, or just past it
             return make(value)
         network = t_network(series, value * rho, r_max, MIN_OHM, options.pair_threshold)
         if network is None:
@@ -109,7 +129,11 @@ def junction_values(
             )
         return network
 
+    realised_feedback = tuple(make(v) for v in feedback)
+    follow = 1.0 + realised_feedback[0].error if len(realised_feedback) == 1 else 1.0
     return JunctionValues(
-        tuple((s, make_input(v)) for (s, _), v in zip(junction.inputs, inputs, strict=True)),
-        tuple(make(v) for v in feedback),
+        tuple(
+            (s, make_input(v * follow)) for (s, _), v in zip(junction.inputs, inputs, strict=True)
+        ),
+        realised_feedback,
     )

@@ -23,7 +23,7 @@ from resolver_circuits.circuit.plan import Junction, Plan
 from resolver_circuits.circuit.polarity import plan
 from resolver_circuits.circuit.scaling import Scaling, scale
 from resolver_circuits.circuit.signals import basis_of
-from resolver_circuits.circuit.sources import source_net, source_text
+from resolver_circuits.circuit.sources import Source, source_net, source_text
 from resolver_circuits.circuit.spread import fit
 from resolver_circuits.circuit.stages import Parts, build_stage
 from resolver_circuits.circuit.techniques import DroppedTerm, Technique, TechniqueUse
@@ -131,8 +131,10 @@ def _stages(
     lines = equation_lines(resolver, TEXT, inline=False)
     levels = _levels(designed.plan)
     stages, uses = [], list(designed.techniques)
+    gains: dict[Source, float] = {}
     for junction in designed.plan.junctions:
-        values = junction_values(junction, scaling, options)
+        values = junction_values(junction, scaling, options, gains)
+        gains.update(zip(junction.outputs, values.output_gains(), strict=True))
         stage = build_stage(structure, junction, values, scaling, parts, levels[junction.name])
         text = _equation(resolver, junction, lines, designed.absolutes.get(junction.name, ()))
         stages.append(replace(stage, equation=text))
