@@ -197,7 +197,7 @@ def test_direct_lowering_forms_each_absolute_value_in_its_own_stage() -> None:
     assert direct.summary.summers == 3 + 2
     folded = build(spec).circuit
     assert folded.absolutes == (("X3", (0, 1)),)
-    assert "|x| terms |x1|, |x2| formed here" in folded.stages[-5].equation
+    assert "u = x3 (|x1|, |x2| formed here)" in folded.stages[-5].equation
 
 
 def test_equations_md_says_where_each_absolute_value_is_formed() -> None:

@@ -183,7 +183,7 @@ def _equation(
     if junction.name.startswith("X"):  # a node of the default lowering
         u = name if junction.sigma == 1 else f"-{name}"
         formed = ", ".join(f"|x{c + 1}|" for c in absolutes)
-        where = f"; |x| terms {formed} formed here" if formed else ""
+        where = f" ({formed} formed here)" if formed else ""
         return f"{name} = {expr}; u = {u}{where}; outputs -O+(u), +O-(u)"
     if junction.role is Role.NODE:
         u = name if junction.sigma == 1 else f"-{name}"
