@@ -5,13 +5,14 @@ A node may compute ``u = +x`` or ``u = -x``; its branches then supply ``-O+(u)``
 an inverter (``O+(x) - O-(x) = x``), and ``|x| = O+(x) + O-(x)`` is formed inside the
 summing junction of each node that needs it. Nodes are planned in evaluation order; a node
 that cannot be fed yet waits for the others. Only when nothing else helps is an inverter
-added: of a torque input, or of a rectifier branch (``+O+(u)``, ``-O-(u)``), whichever feeds
-the most waiting junctions. Output summers compute ``-sum(inputs)``, so they need ``-delta``:
-the bias always costs one inverter. Finally each node's sign is flipped in turn and kept when
-the whole plan gets cheaper (fewer op-amps, then fewer resistors), so every inverter left is
-one that no sign assignment within reach avoids.
+added, of a torque input or of a rectifier branch (``+O+(u)``, ``-O-(u)``): each waiting
+junction is offered every candidate at a heavy penalty and takes only what it cannot do
+without; the smallest such set is added. Output summers compute ``-sum(inputs)``, so they
+need ``-delta``: the bias always costs one inverter. Then each node's sign is flipped in turn
+and kept when the whole plan gets cheaper (fewer op-amps, then fewer resistors), and
+``circuit.cancellation`` adds the inverters that accuracy needs. Every inverter carries its
+reason (``Plan.reasons``).
 """
-
 from __future__ import annotations
 
 from dataclasses import dataclass, field
