@@ -13,6 +13,7 @@ and kept when the whole plan gets cheaper (fewer op-amps, then fewer resistors),
 ``circuit.cancellation`` adds the inverters that accuracy needs. Every inverter carries its
 reason (``Plan.reasons``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
