@@ -9,22 +9,25 @@ default lowering, TL07x options); the table gives the build success rate, op-amp
 used, the nominal design error and the build time (median and worst, one process per core).
 
 Run: ``.venv/bin/python benchmarks/bench_build.py`` (``--quick``: 10 structures per n up to
-n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``).
+n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``). ``--baseline PATH`` builds the
+same structures (this checkout's generators) with the package of another checkout, for
+example the parent commit (``git worktree add ../base <commit>``): its failures are printed
+per kind.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import statistics
+import sys
 import time
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-
-from resolver_circuits.core.samples import SAMPLE_KINDS, seeded_structure
-from resolver_circuits.errors import ResolverCircuitsError
-from resolver_circuits.hardware.bundle import build
-from resolver_circuits.spec import Spec
+from pathlib import Path
+from types import ModuleType
+from typing import Any
 
 TECHNIQUES = ("t-network", "scaled", "replanned", "dropped")
 
@@ -45,15 +48,31 @@ class Row:
     seconds: float
 
 
-def sample_spec(kind: str, seed: int, n: int) -> Spec:
+def _samples() -> ModuleType:
+    """This checkout's ``core.samples``, loaded from its file (so a baseline package can build
+    the very same structures)."""
+    path = Path(__file__).resolve().parent.parent / "resolver_circuits" / "core" / "samples.py"
+    spec = importlib.util.spec_from_file_location("bench_samples", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def sample_spec(kind: str, seed: int, n: int) -> Any:
     """The benchmark's spec of one seeded structure: 5 N at each t_j for routings (whose
     radii are random), 0.5 N*m at each joint for moment arms and real matrices (radii 1)."""
-    structure = seeded_structure(kind, seed, n)
+    from resolver_circuits.spec import Spec
+
+    structure = _samples().seeded_structure(kind, seed, n)
     box = tuple(5.0 * r for r in structure.radii) if kind == "routing" else (0.5,) * n
     return Spec(structure, max_torque_nm=box)
 
 
 def build_one(job: tuple[str, int, int]) -> Row:
+    from resolver_circuits.errors import ResolverCircuitsError
+    from resolver_circuits.hardware.bundle import build
+
     kind, seed, n = job
     spec = sample_spec(kind, seed, n)
     started = time.perf_counter()
@@ -63,7 +82,7 @@ def build_one(job: tuple[str, int, int]) -> Row:
         return Row(kind, n, seed, str(error), 0, 0, 0, (), 0.0, time.perf_counter() - started)
     seconds = time.perf_counter() - started
     summary = result.circuit.summary
-    used = Counter(u.technique.value for u in result.circuit.techniques)
+    used = Counter(u.technique.value for u in getattr(result.circuit, "techniques", ()))
     return Row(
         kind,
         n,
@@ -78,17 +97,27 @@ def build_one(job: tuple[str, int, int]) -> Row:
     )
 
 
-def _line(n: int, rows: list[Row]) -> str:
+def _use_checkout(root: str) -> None:
+    """Import ``resolver_circuits`` from ``root`` rather than the editable install."""
+    sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]
+    sys.path.insert(0, root)
+
+
+def _line(n: int, rows: list[Row], kinds: tuple[str, ...]) -> str:
     built = [r for r in rows if not r.reason]
+    per_kind = ", ".join(
+        f"{k} {sum(1 for r in built if r.kind == k)}/{sum(1 for r in rows if r.kind == k)}"
+        for k in kinds
+    )
     if not built:
-        return f"| {n} | 0 of {len(rows)} | | | | | | | |"
+        return f"| {n} | 0 of {len(rows)} ({per_kind}) | | | | | | |"
     used = Counter[str]()
     for row in built:
         used.update({t: 1 for t, _ in row.techniques})
     techniques = ", ".join(f"{t} {used[t]}" for t in TECHNIQUES if used[t]) or "none"
     times = [r.seconds for r in built]
     return (
-        f"| {n} | {len(built)} of {len(rows)} "
+        f"| {n} | {len(built)} of {len(rows)} ({per_kind}) "
         f"| {statistics.mean(r.opamps for r in built):.1f} "
         f"(max {max(r.opamps for r in built)}) vs {2 * n + 1} "
         f"| {statistics.mean(r.inverters for r in built):.1f} "
@@ -105,7 +134,11 @@ def main() -> None:
     parser.add_argument("--count", type=int, default=100, help="structures per n")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--n", default="2-12", help="range of n, e.g. 2-12")
+    parser.add_argument("--baseline", help="another checkout whose package builds")
     args = parser.parse_args()
+    if args.baseline:
+        _use_checkout(args.baseline)
+    kinds = _samples().SAMPLE_KINDS
     low, high = (int(x) for x in args.n.split("-"))
     count = 10 if args.quick else args.count
     high = min(high, 8) if args.quick else high
@@ -117,12 +150,15 @@ def main() -> None:
     failures: list[Row] = []
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         for n in range(low, high + 1):
-            jobs = [(SAMPLE_KINDS[seed % len(SAMPLE_KINDS)], seed, n) for seed in range(count)]
+            jobs = [(kinds[seed % len(kinds)], seed, n) for seed in range(count)]
             rows = list(pool.map(build_one, jobs))
             failures += [r for r in rows if r.reason]
-            print(_line(n, rows), flush=True)
+            print(_line(n, rows, kinds), flush=True)
     for row in failures:
         print(f"failed: {row.kind} n={row.n} seed={row.seed}: {row.reason}")
+    import resolver_circuits
+
+    print(f"built with {Path(resolver_circuits.__file__).parent}")
 
 
 if __name__ == "__main__":
