@@ -86,7 +86,8 @@ def common_scale(values: list[float], options: CircuitOptions) -> float:
         options.pair_threshold,
         options.series_pairs,
     )
-    return min(rho, r_max / max(plain))
+    reach = 0.99 * (2 * r_max + r_max * r_max / MIN_OHM)  # a T-network's largest R_eq
+    return max(min(rho, r_max / max(plain), reach / max(values)), MIN_OHM / min(values))
 
 
 def junction_values(
