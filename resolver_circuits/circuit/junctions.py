@@ -80,14 +80,16 @@ def common_scale(values: list[float], options: CircuitOptions) -> float:
     if max(values) * rho > r_max:  # shift down, toward the minimum
         rho = max(r_max / max(values), MIN_OHM / min(values))
     plain = [v for v in values if v * rho <= r_max * (1 + 1e-9)]
-    rho *= best_scale(
+    reach = 0.99 * (2 * r_max + r_max * r_max / MIN_OHM)  # a T-network's largest R_eq
+    rho = max(min(rho, reach / max(values)), MIN_OHM / min(values))
+    room = min(r_max / (max(plain) * rho), reach / (max(values) * rho))  # no clamp after it
+    return rho * best_scale(
         options.resistor_series,
         [v * rho for v in plain],
         options.pair_threshold,
         options.series_pairs,
+        max_factor=room,
     )
-    reach = 0.99 * (2 * r_max + r_max * r_max / MIN_OHM)  # a T-network's largest R_eq
-    return max(min(rho, r_max / max(plain), reach / max(values)), MIN_OHM / min(values))
 
 
 def junction_values(

@@ -144,16 +144,22 @@ def realise(series: str, ohm: float, pair_threshold: float, allow_pairs: bool) -
 
 
 def best_scale(
-    series: str, targets_ohm: list[float], pair_threshold: float, allow_pairs: bool = True
+    series: str,
+    targets_ohm: list[float],
+    pair_threshold: float,
+    allow_pairs: bool = True,
+    max_factor: float = 10**0.5,
 ) -> float:
-    """The common factor in [1, 10^(1/2)) that realises a junction's values best.
+    """The common factor in [1, max_factor) (at most 10^(1/2)) that realises a junction's
+    values best.
 
     Key: when the worst realised error (singles or pairs, see ``realise``) can stay within the
     threshold, the fewest pairs (each costs a second resistor); otherwise the smallest error.
     """
-    factors = np.logspace(0.0, 0.5, _SCALE_STEPS, endpoint=False)
-    if not targets_ohm:
+    top = min(max_factor, 10**0.5)
+    if not targets_ohm or top <= 1.0:
         return 1.0
+    factors = np.logspace(0.0, np.log10(top), _SCALE_STEPS, endpoint=False)
     grid = factors[:, None] * np.asarray(targets_ohm)[None, :]
     _, trim, fine, error = _realise_arrays(
         TABLES[series], grid.ravel(), pair_threshold, allow_pairs
