@@ -29,6 +29,8 @@ class Role(enum.Enum):
     SUMMER = "summer"
     """An inverting summer of internal signals (the literal lowering's node-argument summers
     and absolute-value stages)."""
+    BUFFER = "buffer"
+    """A unity-gain follower in front of an input pin (``circuit.buffers``)."""
 
 
 class Lowering(enum.Enum):
@@ -215,6 +217,12 @@ class Circuit:
         ``R1 + R2 + R1 R2 / R3`` for a T-network (its third part returns to ground)."""
         return transresistance_ohm(tuple(self.part(d) for d in group))
 
+    def load_ohm(self, group: tuple[str, ...]) -> float:
+        """The resistance one logical input presents to the net that drives it (its far end
+        at a virtual ground): the sum of a series group, or ``R1 + R2 R3 / (R2 + R3)`` for a
+        T-network."""
+        return load_ohm(tuple(self.part(d) for d in group))
+
     def parts_of(self, kind: PartKind) -> tuple[Part, ...]:
         return tuple(p for p in self.parts if p.kind is kind)
 
@@ -263,4 +271,14 @@ def transresistance_ohm(parts: tuple[Part, ...]) -> float:
         r1, r2 = parts[0].ohm, parts[1].ohm
         r3 = sum(p.ohm for p in parts[2:])
         return r1 + r2 + r1 * r2 / r3
+    return sum(p.ohm for p in parts)
+
+
+def load_ohm(parts: tuple[Part, ...]) -> float:
+    """What a group loads its source with: the series sum, or ``R1 + R2 || R3`` for a
+    T-network (R2's far end sits at the junction's virtual ground)."""
+    if len(parts) >= 3 and GROUND in parts[-1].nets:
+        r1, r2 = parts[0].ohm, parts[1].ohm
+        r3 = sum(p.ohm for p in parts[2:])
+        return r1 + r2 * r3 / (r2 + r3)
     return sum(p.ohm for p in parts)

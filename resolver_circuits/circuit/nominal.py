@@ -43,6 +43,8 @@ class _Compiled:
     stages: tuple[
         tuple[Role, tuple[tuple[str, _Group], ...], tuple[_Group, ...], tuple[str, ...]], ...
     ]
+    followed: dict[int, str]
+    """Stage index -> the input pin a buffer (``Role.BUFFER``) follows."""
 
 
 def _compile(circuit: Circuit) -> _Compiled:
@@ -62,7 +64,12 @@ def _compile(circuit: Circuit) -> _Compiled:
         )
         for s in circuit.stages
     )
-    return _Compiled(np.array([p.ohm for p in resistors]), index, stages)
+    followed = {
+        k: circuit.section(s.section).inp
+        for k, s in enumerate(circuit.stages)
+        if s.role is Role.BUFFER
+    }
+    return _Compiled(np.array([p.ohm for p in resistors]), index, stages, followed)
 
 
 def _evaluate(
@@ -72,7 +79,10 @@ def _evaluate(
     volts: dict[str, np.ndarray] = {
         k: np.asarray(v, dtype=float)[None, :] for k, v in pin_volts.items()
     }
-    for role, inputs, feedback, outputs in compiled.stages:
+    for k, (role, inputs, feedback, outputs) in enumerate(compiled.stages):
+        if role is Role.BUFFER:
+            volts[outputs[0]] = volts[compiled.followed[k]]  # a follower: the pin itself
+            continue
         current = sum(volts[net] / g.ohm(r)[:, None] for net, g in inputs)
         current = np.asarray(current, dtype=float)
         if role is Role.NODE:

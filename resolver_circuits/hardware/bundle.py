@@ -13,10 +13,13 @@ from typing import Any
 
 import numpy as np
 
+from resolver_circuits.circuit.buffers import add_input_buffers
+from resolver_circuits.circuit.loads import OutputLoad, output_loads, relieve_loads
 from resolver_circuits.circuit.lower import design, lower
 from resolver_circuits.circuit.model import Circuit, is_t_network
 from resolver_circuits.circuit.nominal import NominalError, nominal_error, tolerance_error
 from resolver_circuits.circuit.options import CircuitOptions
+from resolver_circuits.circuit.source_impedance import source_limits
 from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
 from resolver_circuits.circuit.techniques import min_tension_bound_n
 from resolver_circuits.core.resolver import Resolver, derive
@@ -38,6 +41,11 @@ class Build:
     circuit: Circuit
     nominal: NominalError
     tolerance_p95_pct_fs: float
+
+    @property
+    def loads(self) -> tuple[OutputLoad, ...]:
+        """Every op-amp output's load and guarantee, with the external load on the outputs."""
+        return output_loads(self.circuit, self.circuit.options.load_ohm)
 
     @property
     def netlist_name(self) -> str:
@@ -84,17 +92,32 @@ def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = 
     inputs = _nominal_inputs(spec, resolver, designed.scaling.max_bias_n)
     found: list[tuple[float, int, Circuit, NominalError]] = []
     for attempt in range(TIGHTENINGS):
-        circuit = lower(resolver, spec, options, designed)
+        circuit = with_loads(lower(resolver, spec, options, designed))
         nominal = nominal_error(circuit, *inputs)
         found.append((nominal.max_pct_fs, attempt, circuit, nominal))
         if nominal.max_pct_fs <= NOMINAL_BUDGET_PCT_FS or not options.series_pairs:
             break
         options = replace(options, pair_threshold=options.pair_threshold / 2)
-    _, _, circuit, nominal = min(found, key=lambda f: f[:2])
+    _, _, chosen, nominal = min(found, key=lambda f: f[:2])
+    circuit = with_source_limits(chosen)
     forces, tau, bias = (x[:TOLERANCE_POINTS] for x in inputs)
     tolerance = circuit.options.resistor_tolerance_pct / 100.0
     spread = tolerance_error(circuit, forces, tau, bias, tolerance)
     return Build(spec, resolver, circuit, nominal, spread)
+
+
+def with_loads(circuit: Circuit) -> Circuit:
+    """The passes after the lowering that change parts: input buffers (``circuit.buffers``)
+    when the options ask, then loads within the parts' guarantees (``circuit.loads``)."""
+    if circuit.options.input_buffers:
+        circuit = add_input_buffers(circuit)
+    return relieve_loads(circuit, circuit.options.load_ohm)
+
+
+def with_source_limits(circuit: Circuit) -> Circuit:
+    """Each input's ``max_source_ohm`` on the interface (``circuit.source_impedance``)."""
+    limits = source_limits(circuit, circuit.options.error_goal_pct_fs)
+    return replace(circuit, interface=circuit.interface.with_source_limits(limits))
 
 
 def _nominal_inputs(
@@ -181,6 +204,8 @@ def _circuit_document(result: Build) -> dict[str, Any]:
         },
         "parts": {
             "opamp_model": o.opamp,
+            "opamp_grade": o.grade.name,
+            "resistor_family": o.resistors.key,
             "package": o.package,
             "resistor_series": o.resistor_series,
             "resistor_tolerance_pct": o.resistor_tolerance_pct,
@@ -196,6 +221,29 @@ def _circuit_document(result: Build) -> dict[str, Any]:
             "method": "200 Monte Carlo draws, resistors uniform within tolerance, ideal op-amps",
         },
         "stages": stages,
+        "loads": _loads_document(result),
+    }
+
+
+def _loads_document(result: Build) -> dict[str, Any]:
+    """``circuit.json`` -> ``loads``: every op-amp output's duty against its guarantee."""
+    return {
+        "external_load_ohm": result.circuit.options.load_ohm,
+        "all_within_guarantee": all(x.ok for x in result.loads),
+        "outputs": [
+            {
+                "stage": x.stage,
+                "section": x.section,
+                "net": x.net,
+                "load_ohm": _round(x.load_ohm),
+                "peak_current_a": _round(x.peak_current_a),
+                "required_swing_v": _round(x.required_swing_v),
+                "guaranteed_swing_v": _round(x.guaranteed_swing_v),
+                "current_limit_a": _round(x.current_limit_a),
+                "within_guarantee": x.ok,
+            }
+            for x in result.loads
+        ],
     }
 
 

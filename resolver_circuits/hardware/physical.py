@@ -27,6 +27,7 @@ from resolver_circuits.parts.passives import (
     RESISTOR_PINS,
     RESISTOR_SYMBOL,
     RESISTORS,
+    ResistorFamily,
     resistor_family,
 )
 from resolver_circuits.parts.types import PACKAGES, OpAmpGrade
@@ -118,6 +119,17 @@ def resistor_tolerances(circuit: Circuit) -> dict[str, float]:
     return needed
 
 
+def resistor_part_family(circuit: Circuit, tolerance_pct: float) -> ResistorFamily:
+    """The family a resistor of that tolerance is ordered from: the circuit's chosen family
+    (``CircuitOptions.resistor_family``, the one its Monte Carlo drew) when it is that precise,
+    else the loosest family that holds the tolerance (a series trim)."""
+    chosen = circuit.options.resistors
+    main = tolerance_pct <= circuit.options.resistor_tolerance_pct * (1 + 1e-9)
+    if circuit.options.resistor_family and main:
+        return chosen
+    return resistor_family(tolerance_pct)
+
+
 def opamp_grade(circuit: Circuit) -> OpAmpGrade:
     """The grade the board is built with: the one the circuit records, else the family's
     first (cheapest)."""
@@ -141,7 +153,7 @@ def _physical(board: Board, part: Part, tolerances: dict[str, float]) -> Physica
     if kind is PartKind.OPAMP:
         return _opamp(board, part)
     if kind is PartKind.RESISTOR:
-        family = resistor_family(tolerances[part.designator])
+        family = resistor_part_family(board.circuit, tolerances[part.designator])
         return Physical(
             part.designator,
             kind,

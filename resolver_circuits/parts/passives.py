@@ -7,6 +7,7 @@ draws from its tolerance and TCR.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from resolver_circuits.errors import SpecError
@@ -32,6 +33,11 @@ class ResistorFamily:
         prefix, suffix: the part number around the value code (``RT0603BRD07`` + ``10K`` +
             ``L``).
         source: where the figures and the part-number rule come from.
+        price_usd: approximate unit price at 1k pieces; only orders the candidates of the part
+            choice (``validation.choose``), from memory and unverified.
+        value_code: how the part number writes the value: ``yageo`` (``10K2``) or ``digits``
+            (Panasonic ERA and Susumu RG: 2 significant digits and the number of zeros for E24
+            values, 3 and the zeros otherwise: ``103``, ``1022``).
     """
 
     key: str
@@ -46,6 +52,8 @@ class ResistorFamily:
     prefix: str
     suffix: str
     source: str
+    price_usd: float = 0.0
+    value_code: str = "yageo"
 
     def mpn(self, ohm: float) -> str:
         """The orderable part number of a value.
@@ -58,7 +66,8 @@ class ResistorFamily:
                 f"{ohm:g} Ohm is outside the {self.manufacturer} {self.prefix} range "
                 f"{self.min_ohm:g}..{self.max_ohm:g} Ohm; choose other resistor values"
             )
-        return f"{self.prefix}{yageo_value_code(ohm)}{self.suffix}"
+        code = digits_value_code(ohm) if self.value_code == "digits" else yageo_value_code(ohm)
+        return f"{self.prefix}{code}{self.suffix}"
 
     @property
     def description(self) -> str:
@@ -80,6 +89,22 @@ def yageo_value_code(ohm: float) -> str:
     return f"{whole}{letter}{fraction.rstrip('0')}"
 
 
+def digits_value_code(ohm: float) -> str:
+    """Panasonic ERA / Susumu RG value code: an E24 value as 2 significant digits and the number
+    of zeros (10 kOhm ``103``), any other as 3 digits and the zeros (10.2 kOhm ``1022``). Values
+    below 100 Ohm (an ``R`` decimal) are not verified for these series."""
+    exponent = math.floor(math.log10(ohm) + 1e-9)
+    two = round(ohm / 10 ** (exponent - 1))
+    if abs(two * 10 ** (exponent - 1) - ohm) <= 1e-9 * ohm and f"{two / 10:.1f}" in _E24:
+        return f"{two}{exponent - 1}"
+    three = round(ohm / 10 ** (exponent - 2))
+    return f"{three}{exponent - 2}"
+
+
+_E24_FIRST = (10, 11, 12, 13, 15, 16, 18, 20, 22, 24, 27, 30)
+_E24_SECOND = (33, 36, 39, 43, 47, 51, 56, 62, 68, 75, 82, 91)
+_E24 = frozenset(f"{v / 10:.1f}" for v in (*_E24_FIRST, *_E24_SECOND))
+
 _RT = (
     "Yageo RT series (thin film) datasheet V.11, 2019-07-02: part-number rule RT0603 + "
     "tolerance (B 0.1%) + R (paper reel) + TCR (B 10, D 25 ppm/K) + 07 (7-inch reel) + value + L"
@@ -97,6 +122,7 @@ THIN_25 = ResistorFamily(
     "RT0603BRD07",
     "L",
     _RT + "; the 10 Ohm - 1 MOhm range and 0.1 W / 75 V rating are unverified",
+    0.10,
 )
 THIN_10 = ResistorFamily(
     "thin-0.1-10",
@@ -111,6 +137,7 @@ THIN_10 = ResistorFamily(
     "RT0603BRB07",
     "L",
     _RT + "; the range and rating of the 10 ppm/K code are unverified",
+    0.30,
 )
 THICK_1 = ResistorFamily(
     "thick-1",
@@ -126,8 +153,63 @@ THICK_1 = ResistorFamily(
     "L",
     "Yageo RC0603 (thick film) datasheet V.7, 2013-08-27: RC0603 + F (1%) + R (paper reel) "
     "+ - + 07 (7-inch reel) + value + L; 100 ppm/K, 0.1 W and 75 V from memory, unverified",
+    0.01,
 )
-RESISTORS: dict[str, ResistorFamily] = {f.key: f for f in (THIN_25, THIN_10, THICK_1)}
+ERA_05_10 = ResistorFamily(
+    "thin-0.05-10",
+    "thin film",
+    "Panasonic",
+    0.05,
+    10.0,
+    0.1,
+    75.0,
+    10.0,
+    1e6,
+    "ERA-3ARW",
+    "V",
+    "Panasonic ERA-3A catalogue 'ERA A type' (AOA0000C307), explanation of part numbers: ERA + 3A "
+    "(0603) + TCR R (10 ppm/K) + tolerance W (0.05%) + value (E24: 2 digits and zeros, else 3) + "
+    "V (punched tape); 0.1 W, 75 V. Whether every value is made with the R/W codes in 0603 and "
+    "the 10 Ohm - 1 MOhm range are unverified",
+    0.45,
+    "digits",
+)
+RG_05_5 = ResistorFamily(
+    "thin-0.05-5",
+    "thin film",
+    "Susumu",
+    0.05,
+    5.0,
+    0.1,
+    75.0,
+    10.0,
+    1e6,
+    "RG1608V-",
+    "-W-T5",
+    "Susumu RG series datasheet: RG1608 (0603) + TCR V (5 ppm/K) + value + tolerance W (0.05%) + "
+    "T5 (5000 per reel); 1/10 W, 75 V. The value format (3 digits for E24, 4 for E96) is from "
+    "BOMs quoting the series; the range of the 5 ppm/K code is unverified",
+    0.70,
+    "digits",
+)
+RESISTORS: dict[str, ResistorFamily] = {
+    f.key: f for f in (THIN_25, THIN_10, THICK_1, ERA_05_10, RG_05_5)
+}
+RESISTOR_NAMES: tuple[str, ...] = tuple(RESISTORS)
+
+
+def named_resistor_family(key: str, tolerance_pct: float) -> ResistorFamily:
+    """A resistor family by key, or ("") the one ``resistor_family`` picks for a tolerance.
+
+    Raises:
+        SpecError: unknown key (the message lists the known ones), or no family that precise.
+    """
+    if not key:
+        return resistor_family(tolerance_pct)
+    family = RESISTORS.get(key.strip().lower())
+    if family is None:
+        raise SpecError(f"unknown resistor family {key!r}; choose one of {', '.join(RESISTORS)}")
+    return family
 
 
 def resistor_family(tolerance_pct: float) -> ResistorFamily:

@@ -230,6 +230,31 @@ def stage_block(b: Builder, stage: Stage, package: str, unit: int) -> Block:
     return b.block(x_right + 4 + max(label_room(n) for n in names), y_end + 4)
 
 
+def buffer_block(b: Builder, stage: Stage, pin: str, package: str, unit: int) -> Block:
+    """A unity-gain input buffer: ``pin`` on the + input, the output back to the - input."""
+    top = b.title([f"{stage.name} ({stage.section}): unity-gain input buffer"])
+    left = label_room(pin)
+    x, y = left + 6, top + 8
+    pins = b.unit(package, unit, (x, y), 0, "x", texts=((x + 1, y - 5), (x + 1, y + 5)))
+    plus = next(p for p in pins.values() if p[1] > y and p[0] < x)
+    minus = next(p for p in pins.values() if p[1] < y)
+    out = next(p for p in pins.values() if p[0] > x)
+    b.wire((left, plus[1]), plus)
+    b.label(pin, (left, plus[1]), 180)
+    b.wire(
+        out,
+        (out[0] + 2, out[1]),
+        (out[0] + 2, y - 6),
+        (minus[0] - 2, y - 6),
+        (minus[0] - 2, minus[1]),
+        minus,
+    )
+    net = stage.outputs[0]
+    b.wire((out[0] + 2, out[1]), (out[0] + 4, out[1]))
+    b.label(net, (out[0] + 4, out[1]))
+    return b.block(out[0] + 4 + label_room(net), y + 8)
+
+
 def tie_block(b: Builder, section: str, package: str, unit: int) -> Block:
     """An unused section as a grounded follower."""
     top = b.title([f"{section} unused: grounded follower"])

@@ -18,6 +18,7 @@ from resolver_circuits.hardware.bom import natural_key
 from resolver_circuits.hardware.kicad.blocks import (
     Block,
     Builder,
+    buffer_block,
     power_block,
     stage_block,
     tie_block,
@@ -94,10 +95,17 @@ def _groups(board: Board, physical: dict[str, Physical]) -> list[list[Block]]:
         points = tuple(p.designator for p in extras if p.kind is PartKind.TEST_POINT)
         groups.append([connector_block(builder(), j) for j in connectors])
         groups.append([power_entry_block(builder()), test_point_block(builder(), points)])
+    groups.append(
+        [
+            buffer_block(builder(), s, circuit.section(s.section).inp, *units[s.section])
+            for s in circuit.stages
+            if s.role is Role.BUFFER
+        ]
+    )
     groups.append(stages([Role.INVERTER]))
     levels = sorted({s.level for s in circuit.stages if s.role is Role.NODE})
     groups += [stages([Role.NODE], level) for level in levels]
-    known = (Role.INVERTER, Role.NODE)
+    known = (Role.INVERTER, Role.NODE, Role.BUFFER)
     groups.append(stages([r for r in Role if r not in known]))
     power: list[Block] = []
     for package in circuit.parts_of(PartKind.OPAMP):

@@ -67,6 +67,9 @@ def _groups(board: Board) -> list[tuple[str, list[Cell]]]:
     groups: list[tuple[str, list[Cell]]] = [("input pins", [input_pins_cell(circuit)])]
     if board.extras:
         groups.insert(0, ("board", board_cells(board)))
+    buffers = [s for s in stages if s.role is Role.BUFFER]
+    if buffers:
+        groups.append(("input buffers", [stage_cell(circuit, s, label_w) for s in buffers]))
     inverters = [s for s in stages if s.role is Role.INVERTER]
     if inverters:
         groups.append(("inverters", [stage_cell(circuit, s, label_w) for s in inverters]))
