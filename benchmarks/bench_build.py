@@ -8,11 +8,15 @@ default lowering, TL07x options); the table gives the build success rate, op-amp
 2n + 1 (the inverters are the difference), resistors, how often each wide-spread technique was
 used, the nominal design error and the build time (median and worst, one process per core).
 
+With ``--spice K`` the first K structures of every n are then validated in ngspice at
+``--points`` DC points, with the ideal and with the TL07x-class model (typical parameters):
+a second table gives per n the largest DC error of each model and whether any output clipped.
+
 Run: ``.venv/bin/python benchmarks/bench_build.py`` (``--quick``: 10 structures per n up to
-n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``). ``--baseline PATH`` builds the
-same structures (this checkout's generators) with the package of another checkout, for
-example the parent commit (``git worktree add ../base <commit>``): its failures are printed
-per kind.
+n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``; ``--spice 10 --points 2000``).
+``--baseline PATH`` builds the same structures (this checkout's generators) with the package
+of another checkout, for example the parent commit (``git worktree add ../base <commit>``):
+its failures are printed per kind.
 """
 
 from __future__ import annotations
@@ -97,6 +101,27 @@ def build_one(job: tuple[str, int, int]) -> Row:
     )
 
 
+def spice_row(n: int, jobs: list[tuple[str, int, int]], points: int) -> str:
+    """ngspice DC validation of seeded structures with the ideal and the TL07x-class model."""
+    from dataclasses import replace
+
+    from resolver_circuits.hardware.bundle import build
+    from resolver_circuits.validation.dc import validate
+
+    worst = {"ideal": 0.0, "tl07x": 0.0}
+    clipped = 0
+    for kind, seed, size in jobs:
+        spec = sample_spec(kind, seed, size)
+        for model in worst:
+            result = build(spec, options=replace(spec.circuit, opamp=model))
+            metrics = validate(result, points, dynamics=False).metrics
+            worst[model] = max(worst[model], metrics.max_abs_error_pct_fs)
+            clipped += metrics.clipping
+    return (
+        f"| {n} | {len(jobs)} | {worst['ideal']:.4f} | {worst['tl07x']:.3f} | {clipped or 'none'} |"
+    )
+
+
 def _use_checkout(root: str) -> None:
     """Import ``resolver_circuits`` from ``root`` rather than the editable install."""
     sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]
@@ -135,6 +160,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--n", default="2-12", help="range of n, e.g. 2-12")
     parser.add_argument("--baseline", help="another checkout whose package builds")
+    parser.add_argument("--spice", type=int, default=0, help="structures per n in ngspice")
+    parser.add_argument("--points", type=int, default=2000, help="ngspice DC points")
     args = parser.parse_args()
     if args.baseline:
         _use_checkout(args.baseline)
@@ -156,6 +183,15 @@ def main() -> None:
             print(_line(n, rows, kinds), flush=True)
     for row in failures:
         print(f"failed: {row.kind} n={row.n} seed={row.seed}: {row.reason}")
+    if args.spice:
+        print(
+            f"\n| n | structures in ngspice ({args.points} DC points) "
+            "| DC error ideal, max (% FS) | DC error TL07x, max (% FS) | clipping |"
+        )
+        print("|---|---|---|---|---|")
+        for n in range(low, high + 1):
+            jobs = [(kinds[seed % len(kinds)], seed, n) for seed in range(args.spice)]
+            print(spice_row(n, jobs, args.points), flush=True)
     import resolver_circuits
 
     print(f"built with {Path(resolver_circuits.__file__).parent}")
