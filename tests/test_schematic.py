@@ -148,6 +148,24 @@ def test_large_structure_stays_on_sheets_without_overlaps() -> None:
         assert [(a, b) for (a, ba), (b, bb) in combinations(boxes, 2) if ba.overlaps(bb)] == []
 
 
+def test_each_block_of_a_hand_has_sheets_of_its_own() -> None:
+    rows = [[1, -1, 0, 0, 0], [0, 0, 1, -1, 0], [0, 0, 1, 1, -2]]  # a 1-joint and a 2-joint finger
+    structure = Structure(rows, [0.01] * 3)
+    circuit = lower(derive(structure), Spec(structure, max_torque_nm=(0.05,) * 3))
+    assert [b.tendons for b in structure.blocks] == [(0, 1), (2, 3, 4)]
+    block_of = {s.section: s.block for s in circuit.stages}
+    for stage in circuit.stages_of(Role.OUTPUT):
+        tendon = structure.tendons.index(stage.name.removeprefix("F_"))
+        assert stage.block == (0 if tendon < 2 else 1)
+    assert {s.block for s in circuit.stages_of(Role.NODE)} == {0, 1}
+    drawn: set[str] = set()
+    for sheet in layout_schematic(circuit).sheets:
+        sections = [i.designator for i in sheet.items if isinstance(i, OpampSymbol)]
+        drawn.update(sections)
+        assert len({block_of.get(d) for d in sections} - {None}) <= 1, sheet.number  # ties: None
+    assert drawn >= set(block_of)
+
+
 def test_every_part_labelled_with_designator_and_value() -> None:
     circuit = _circuit()
     texts = {i.text for i in layout_schematic(circuit).items() if isinstance(i, Text)}

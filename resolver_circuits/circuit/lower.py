@@ -137,11 +137,27 @@ def _stages(
         gains.update(zip(junction.outputs, values.output_gains(), strict=True))
         stage = build_stage(structure, junction, values, scaling, parts, levels[junction.name])
         text = _equation(resolver, junction, lines, designed.absolutes.get(junction.name, ()))
-        stages.append(replace(stage, equation=text))
+        stages.append(replace(stage, equation=text, block=_block(resolver, junction)))
         for source, network in values.t_networks:
             detail = f"input {source_net(structure, source)}: R_eq {format_ohm(network.ohm)}"
             uses.append(TechniqueUse(junction.name, Technique.T_NETWORK, detail))
     return stages, uses
+
+
+def _block(resolver: Resolver, junction: Junction) -> int | None:
+    """The structure block whose signals a junction computes (None: the bias inverter)."""
+    blocks = resolver.structure.blocks
+    source = junction.outputs[0]
+    if junction.role is Role.OUTPUT:
+        tendon = junction.index
+    elif junction.role is Role.INVERTER and source.kind.is_bias:
+        return None
+    elif junction.role is Role.INVERTER and source.kind.is_torque:
+        return next(b for b, block in enumerate(blocks) if source.index in block.joints)
+    else:  # a rectifier, summer or absolute-value stage, or an inverter of one of its signals
+        node = resolver.nodes[source.index if junction.role is Role.INVERTER else junction.index]
+        tendon = (*node.low, *node.high)[0]
+    return next(b for b, block in enumerate(blocks) if tendon in block.tendons)
 
 
 def _reasons(the_plan: Plan) -> tuple[tuple[str, str], ...]:

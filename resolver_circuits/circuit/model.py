@@ -114,6 +114,8 @@ class Stage:
         swing_v: bound of |voltage| on each driven net over the torque box: the op-amp output
             first, then each branch for a rectifier.
         level: rectifiers in series from the inputs to this stage.
+        block: the structure block (``Structure.blocks``) whose signals the stage computes;
+            None for a stage every block shares (the bias inverter, an input buffer).
     """
 
     name: str
@@ -128,6 +130,7 @@ class Stage:
     equation: str
     swing_v: tuple[float, ...]
     level: int
+    block: int | None = None
 
     @property
     def signal_outputs(self) -> tuple[str, ...]:

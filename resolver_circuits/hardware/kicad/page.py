@@ -3,8 +3,9 @@
 
 Blocks in reading order, top to bottom and left to right, as in the SVG schematic: the board
 extras (connectors, power entry, test points), the inverters, the rectifiers level by level,
-the tendon-force summers, then each package's power unit, tied-off sections and the power
-flags; a column wraps when the sheet is full. The sheet is the smallest ISO size (A4 to A0,
+the tendon-force summers (for a structure of several blocks, each block's stages together),
+then each package's power unit, tied-off sections and the power flags; a column wraps when
+the sheet is full. The sheet is the smallest ISO size (A4 to A0,
 landscape) the columns fit on, with room for KiCad's title block in the bottom right corner.
 """
 
@@ -79,11 +80,16 @@ def _groups(board: Board, physical: dict[str, Physical]) -> list[list[Block]]:
     def builder() -> Builder:
         return Builder(physical)
 
-    def stages(keep: list[Role], level: int | None = None) -> list[Block]:
+    def stages(
+        keep: list[Role], level: int | None = None, blocks: set[int | None] | None = None
+    ) -> list[Block]:
+        """Blocks of the stages of these roles (and level, and structure blocks; None: all)."""
         return [
             stage_block(builder(), s, *units[s.section])
             for s in circuit.stages
-            if s.role in keep and (level is None or s.level == level)
+            if s.role in keep
+            and (level is None or s.level == level)
+            and (blocks is None or s.block in blocks)
         ]
 
     extras = [
@@ -102,11 +108,17 @@ def _groups(board: Board, physical: dict[str, Physical]) -> list[list[Block]]:
             if s.role is Role.BUFFER
         ]
     )
-    groups.append(stages([Role.INVERTER]))
+    blocks = sorted({s.block for s in circuit.stages if s.block is not None})
+    selections: list[set[int | None] | None] = [None]
+    if len(blocks) > 1:  # shared inverters, then each structure block's stages together
+        groups.append(stages([Role.INVERTER], blocks={None}))
+        selections = [{block} for block in blocks]
     levels = sorted({s.level for s in circuit.stages if s.role is Role.NODE})
-    groups += [stages([Role.NODE], level) for level in levels]
     known = (Role.INVERTER, Role.NODE, Role.BUFFER)
-    groups.append(stages([r for r in Role if r not in known]))
+    for selection in selections:
+        groups.append(stages([Role.INVERTER], blocks=selection))
+        groups += [stages([Role.NODE], level, selection) for level in levels]
+        groups.append(stages([r for r in Role if r not in known], blocks=selection))
     power: list[Block] = []
     for package in circuit.parts_of(PartKind.OPAMP):
         caps = sorted(

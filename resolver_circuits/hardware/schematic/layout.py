@@ -2,18 +2,20 @@
 
 Columns, left to right: the input pins, the inverters, one column per rectifier level
 (``Stage.level``), the tendon-force outputs, the output pins, then the packages' power units
-and tied-off sections. A column taller than a sheet wraps into a further column; a sheet wider
-than ``MAX_WIDTH`` continues on the next sheet. A sheet is A3 landscape at 10 mm per drawing
-unit (``SHEET_W`` x ``SHEET_H``), with a frame and a title block. Stages talk only through net
-labels, so a stage never needs a wire leaving its cell and a sheet break cuts nothing.
+and tied-off sections. A structure of several blocks (``Stage.block``: a hand of fingers) has
+each block's inverters, rectifiers and tendon summers on sheets of their own. A column taller
+than a sheet wraps into a further column; a sheet wider than ``MAX_WIDTH`` continues on the
+next sheet. A sheet is A3 landscape at 10 mm per drawing unit (``SHEET_W`` x ``SHEET_H``),
+with a frame and a title block. Stages talk only through net labels, so a stage never needs a
+wire leaving its cell and a sheet break cuts nothing.
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from resolver_circuits.circuit.model import Circuit, PartKind, Role
+from resolver_circuits.circuit.model import Circuit, PartKind, Role, Stage
 from resolver_circuits.hardware.board import Board, TitleBlock, bare_board
 from resolver_circuits.hardware.schematic.board_cells import board_cells
 from resolver_circuits.hardware.schematic.cells import Cell, stage_cell, tie_cell
@@ -60,29 +62,73 @@ class Schematic:
         return tuple(item for sheet in self.sheets for item in sheet.items)
 
 
-def _groups(board: Board) -> list[tuple[str, list[Cell]]]:
-    circuit = board.circuit
-    label_w = max(label_width(s) for st in circuit.stages for s in st.sources)
-    stages = list(circuit.stages)
-    groups: list[tuple[str, list[Cell]]] = [("input pins", [input_pins_cell(circuit)])]
-    if board.extras:
-        groups.insert(0, ("board", board_cells(board)))
-    buffers = [s for s in stages if s.role is Role.BUFFER]
-    if buffers:
-        groups.append(("input buffers", [stage_cell(circuit, s, label_w) for s in buffers]))
+@dataclass(frozen=True, slots=True)
+class _Group:
+    """Cells under one column header; ``new_sheet``: the group starts a sheet of its own."""
+
+    title: str
+    cells: list[Cell]
+    new_sheet: bool = False
+
+
+def _stage_groups(
+    circuit: Circuit, stages: list[Stage], label_w: float, prefix: str = ""
+) -> list[_Group]:
+    """Inverters, one group per rectifier level, then the tendon-force summers."""
+    groups: list[_Group] = []
     inverters = [s for s in stages if s.role is Role.INVERTER]
     if inverters:
-        groups.append(("inverters", [stage_cell(circuit, s, label_w) for s in inverters]))
+        groups.append(
+            _Group(f"{prefix}inverters", [stage_cell(circuit, s, label_w) for s in inverters])
+        )
     inner = (Role.NODE, Role.SUMMER)
     for level in sorted({s.level for s in stages if s.role in inner}):
         nodes = [s for s in stages if s.role in inner and s.level == level]
         groups.append(
-            (f"rectifier level {level}", [stage_cell(circuit, s, label_w) for s in nodes])
+            _Group(
+                f"{prefix}rectifier level {level}",
+                [stage_cell(circuit, s, label_w) for s in nodes],
+            )
         )
     outputs = [s for s in stages if s.role is Role.OUTPUT]
-    groups.append(("tendon forces", [stage_cell(circuit, s, label_w) for s in outputs]))
-    groups.append(("output pins", [output_pins_cell(circuit)]))
-    groups.append(("power and unused sections", _power_cells(circuit)))
+    if outputs:
+        groups.append(
+            _Group(f"{prefix}tendon forces", [stage_cell(circuit, s, label_w) for s in outputs])
+        )
+    return groups
+
+
+def _block_title(stages: list[Stage], block: int) -> str:
+    tendons = [s.name.removeprefix("F_") for s in stages if s.role is Role.OUTPUT]
+    span = f"{tendons[0]}..{tendons[-1]}" if len(tendons) > 1 else "".join(tendons)
+    return f"block {block + 1} ({span}): "
+
+
+def _groups(board: Board) -> list[_Group]:
+    """The columns' groups in signal-flow order. A structure of several independent blocks
+    (a hand of fingers) gets each block's stages on sheets of their own, after the shared
+    input pins, buffers and inverters."""
+    circuit = board.circuit
+    label_w = max(label_width(s) for st in circuit.stages for s in st.sources)
+    stages = list(circuit.stages)
+    groups = [_Group("input pins", [input_pins_cell(circuit)])]
+    if board.extras:
+        groups.insert(0, _Group("board", board_cells(board)))
+    buffers = [s for s in stages if s.role is Role.BUFFER]
+    if buffers:
+        groups.append(_Group("input buffers", [stage_cell(circuit, s, label_w) for s in buffers]))
+    blocks = sorted({s.block for s in stages if s.block is not None})
+    if len(blocks) <= 1:
+        groups += _stage_groups(circuit, [s for s in stages if s.role is not Role.BUFFER], label_w)
+    else:
+        shared = [s for s in stages if s.block is None and s.role is not Role.BUFFER]
+        groups += _stage_groups(circuit, shared, label_w, "shared ")
+        for block in blocks:
+            own = [s for s in stages if s.block == block]
+            parts = _stage_groups(circuit, own, label_w, _block_title(own, block))
+            groups += [replace(parts[0], new_sheet=True), *parts[1:]]
+    groups.append(_Group("output pins", [output_pins_cell(circuit)], len(blocks) > 1))
+    groups.append(_Group("power and unused sections", _power_cells(circuit)))
     return groups
 
 
@@ -100,19 +146,20 @@ def _power_cells(circuit: Circuit) -> list[Cell]:
     return cells
 
 
-def _columns(groups: list[tuple[str, list[Cell]]]) -> list[tuple[str, list[Cell]]]:
+def _columns(groups: list[_Group]) -> list[_Group]:
     """Groups wrapped into columns no taller than a sheet."""
-    columns: list[tuple[str, list[Cell]]] = []
-    for title, cells in groups:
+    columns: list[_Group] = []
+    for group in groups:
         current: list[Cell] = []
         height = 0.0
-        for cell in cells:
+        title, new_sheet = group.title, group.new_sheet
+        for cell in group.cells:
             if current and height + cell.height > MAX_HEIGHT:
-                columns.append((title, current))
-                current, height, title = [], 0.0, f"{title} (cont.)"
+                columns.append(_Group(title, current, new_sheet))
+                current, height, title, new_sheet = [], 0.0, f"{group.title} (cont.)", False
             current.append(cell)
             height += cell.height + CELL_GAP
-        columns.append((title, current))
+        columns.append(_Group(title, current, new_sheet))
     return columns
 
 
@@ -121,11 +168,11 @@ def layout_schematic(board: Board | Circuit) -> Schematic:
     with its frame and title block (a bare circuit gets a title block without spec hash)."""
     board = board if isinstance(board, Board) else bare_board(board)
     circuit = board.circuit
-    pages: list[list[tuple[str, list[Cell]]]] = [[]]
+    pages: list[list[_Group]] = [[]]
     x = 0.0
     for column in _columns(_groups(board)):
-        width = max(c.width for c in column[1])
-        if pages[-1] and x + width > MAX_WIDTH:
+        width = max(c.width for c in column.cells)
+        if pages[-1] and (column.new_sheet or x + width > MAX_WIDTH):
             pages.append([])
             x = 0.0
         pages[-1].append(column)
@@ -155,12 +202,13 @@ def title_items(title: TitleBlock, number: int, count: int) -> list[Item]:
     return items
 
 
-def _sheet(board: Board, number: int, count: int, columns: list[tuple[str, list[Cell]]]) -> Sheet:
+def _sheet(board: Board, number: int, count: int, columns: list[_Group]) -> Sheet:
     circuit = board.circuit
     title = f"torque resolver '{circuit.name}' ({circuit.subckt}), sheet {number} of {count}"
     items: list[Item] = [Text(title, (MARGIN, -MARGIN), "left", "top", 12.0)]
     x = MARGIN
-    for header, cells in columns:
+    for column in columns:
+        header, cells = column.title, column.cells
         items.append(Text(header, (x, -MARGIN - HEADER + 0.9), "left", "bottom", 10.0))
         y = -MARGIN - HEADER
         for cell in cells:
