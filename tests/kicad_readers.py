@@ -100,6 +100,12 @@ class _Union:
         self.parent[self.find(a)] = self.find(b)
 
 
+def _point(x: float, y: float) -> Point:
+    """A point as floats (kiutils reads ``254`` as an int and ``33.02`` as a float; the union
+    names a net by its root, so 254 and 254.0 must be one key, spelt alike)."""
+    return (round(float(x), 3), round(float(y), 3))
+
+
 def _placed_pin(sym_at: Point, angle: float, mirror: str | None, pin: Point) -> Point:
     """KiCad 6's placement of a library pin (library y up, schematic y down)."""
     x, y = pin[0], -pin[1]
@@ -109,7 +115,7 @@ def _placed_pin(sym_at: Point, angle: float, mirror: str | None, pin: Point) -> 
         x = -x
     if mirror == "x":
         y = -y
-    return (round(sym_at[0] + x, 3), round(sym_at[1] + y, 3))
+    return _point(sym_at[0] + x, sym_at[1] + y)
 
 
 def _inside(p: Point, a: Point, b: Point) -> bool:
@@ -132,15 +138,12 @@ def schematic_nets(path: Path) -> tuple[dict[PinKey, str], list[str]]:
     libs = {s.libId: s for s in sch.libSymbols}
     union = _Union()
     wires = [
-        (
-            (round(w.points[0].X, 3), round(w.points[0].Y, 3)),
-            (round(w.points[1].X, 3), round(w.points[1].Y, 3)),
-        )
+        (_point(w.points[0].X, w.points[0].Y), _point(w.points[1].X, w.points[1].Y))
         for w in sch.graphicalItems
         if getattr(w, "type", "") == "wire"
     ]
-    junctions = {(round(j.position.X, 3), round(j.position.Y, 3)) for j in sch.junctions}
-    labels = [((round(lb.position.X, 3), round(lb.position.Y, 3)), lb.text) for lb in sch.labels]
+    junctions = {_point(j.position.X, j.position.Y) for j in sch.junctions}
+    labels = [(_point(lb.position.X, lb.position.Y), lb.text) for lb in sch.labels]
     pins: list[tuple[PinKey, Point]] = []
     for symbol in sch.schematicSymbols:
         lib = libs[symbol.libId]
