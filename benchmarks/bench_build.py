@@ -5,8 +5,10 @@ cycling the kinds by seed (``routing``: paper-like -1/0/+1 routings with random 
 ``moment-arms``: such routings with measured moment arms of 6-14 mm, radii 1; ``real``: real
 matrices rounded to two decimals, h_min / h_max >= 0.05). Each is built with ``build`` (the
 default lowering, TL07x options); the table gives the build success rate, op-amps against
-2n + 1 (the inverters are the difference), resistors, how often each wide-spread technique was
-used, the nominal design error and the build time (median and worst, one process per core).
+2n + 1 (the inverters are the difference: needed, as no plan works without them, or for
+accuracy, as they relieve cancellation; ``circuit.json`` -> ``inverter_reasons``), resistors,
+how often each wide-spread technique was used, the nominal design error and the build time
+(median and worst, one process per core).
 
 With ``--spice K`` the first K structures of every n are then validated in ngspice at
 ``--points`` DC points, with the ideal and with the TL07x-class model (typical parameters):
@@ -46,6 +48,7 @@ class Row:
     reason: str
     opamps: int
     inverters: int
+    accuracy_inverters: int
     resistors: int
     techniques: tuple[tuple[str, int], ...]
     nominal_pct_fs: float
@@ -83,10 +86,12 @@ def build_one(job: tuple[str, int, int]) -> Row:
     try:
         result = build(spec)
     except ResolverCircuitsError as error:
-        return Row(kind, n, seed, str(error), 0, 0, 0, (), 0.0, time.perf_counter() - started)
+        return Row(kind, n, seed, str(error), 0, 0, 0, 0, (), 0.0, time.perf_counter() - started)
     seconds = time.perf_counter() - started
     summary = result.circuit.summary
     used = Counter(u.technique.value for u in getattr(result.circuit, "techniques", ()))
+    reasons = dict(getattr(result.circuit, "inverter_reasons", ()))
+    accuracy = sum(1 for why in reasons.values() if why.startswith("accuracy"))
     return Row(
         kind,
         n,
@@ -94,6 +99,7 @@ def build_one(job: tuple[str, int, int]) -> Row:
         "",
         summary.opamps,
         len(summary.inverters),
+        accuracy,
         summary.resistors,
         tuple(sorted(used.items())),
         result.nominal.max_pct_fs,
@@ -146,6 +152,8 @@ def _line(n: int, rows: list[Row], kinds: tuple[str, ...]) -> str:
         f"| {statistics.mean(r.opamps for r in built):.1f} "
         f"(max {max(r.opamps for r in built)}) vs {2 * n + 1} "
         f"| {statistics.mean(r.inverters for r in built):.1f} "
+        f"({statistics.mean(r.inverters - r.accuracy_inverters for r in built):.1f} + "
+        f"{statistics.mean(r.accuracy_inverters for r in built):.1f}) "
         f"| {statistics.mean(r.resistors for r in built):.0f} "
         f"| {techniques} "
         f"| {max(r.nominal_pct_fs for r in built):.4f} "
@@ -170,7 +178,8 @@ def main() -> None:
     count = 10 if args.quick else args.count
     high = min(high, 8) if args.quick else high
     print(
-        "| n | built | op-amps (mean, max) vs 2n+1 | inverters | resistors "
+        "| n | built | op-amps (mean, max) vs 2n+1 | inverters (needed + for accuracy) "
+        "| resistors "
         "| structures using each technique | nominal error max (% FS) | build s (median / max) |"
     )
     print("|---|---|---|---|---|---|---|---|")
