@@ -24,6 +24,7 @@ from resolver_circuits.circuit.signals import basis_of
 from resolver_circuits.circuit.sources import Source, SourceKind
 from resolver_circuits.circuit.spread import DROP_LIMIT_PCT_FS, NOMINAL_BUDGET_PCT_FS
 from resolver_circuits.circuit.techniques import Technique, min_tension_bound_n
+from resolver_circuits.circuit.values import nearest
 from resolver_circuits.core.ir import Rectified
 from resolver_circuits.core.samples import SAMPLE_KINDS, seeded_structure
 from resolver_circuits.errors import CircuitError
@@ -226,3 +227,13 @@ def test_a_hand_of_four_fingers_builds_as_one_circuit() -> None:
     summary = result.circuit.summary
     assert summary.packages == -(-summary.opamps // 4)  # one circuit, packages shared
     assert summary.inverters.count("n_inv_delta") == 1  # one bias inverter for every finger
+
+
+@pytest.mark.parametrize("series", ["E24", "E96", "E192"])
+def test_series_lookup_agrees_with_eseries(series: str) -> None:
+    import eseries
+
+    rng = np.random.default_rng(7)
+    for ohm in 10 ** rng.uniform(0.0, 7.0, 300):
+        expected = float(eseries.find_nearest(getattr(eseries.ESeries, series), ohm))
+        assert nearest(series, float(ohm)) == pytest.approx(expected, rel=1e-12)

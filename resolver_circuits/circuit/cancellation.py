@@ -34,7 +34,7 @@ from resolver_circuits.core.resolver import Resolver
 MAX_CANCELLATION = 4.0
 
 
-def cancellation(junction: Junction, inputs: Weighted, bounds: Bounds, peak: float) -> float:
+def cancellation(inputs: Weighted, bounds: Bounds, peak: float) -> float:
     """Summed bound of the (non-bias) inputs over the junction's own bound."""
     total = sum(w * bounds.peak(s) for s, w in inputs if not s.kind.is_bias)
     return total / peak if peak > 0 else 1.0
@@ -65,7 +65,7 @@ def accuracy_inverters(
     pins = pins_of(basis.n_joints)
     for _ in range(basis.n_joints + 2 * basis.n_nodes):
         levels = {
-            j.name: cancellation(j, j.inputs, bounds, peaks[j.name])
+            j.name: cancellation(j.inputs, bounds, peaks[j.name])
             for j in plan.junctions
             if j.role is not Role.INVERTER
         }
@@ -175,7 +175,7 @@ def _trial(
             sources = [*plan.available(position, pins), *usable]
             inputs = solve_junction(basis, junction_target(basis, junction), sources, bounds)
             if inputs is not None:
-                trial = cancellation(junction, inputs, bounds, peaks[junction.name])
+                trial = cancellation(inputs, bounds, peaks[junction.name])
                 if trial < level - 1e-9:
                     level, improved[position] = trial, inputs
         excess += max(level - MAX_CANCELLATION, 0.0)

@@ -26,6 +26,7 @@ from resolver_circuits.circuit.values import (
     format_ohm,
     realise,
     t_network,
+    t_network_reach_ohm,
 )
 from resolver_circuits.errors import CircuitError
 
@@ -80,7 +81,7 @@ def common_scale(values: list[float], options: CircuitOptions) -> float:
     if max(values) * rho > r_max:  # shift down, toward the minimum
         rho = max(r_max / max(values), MIN_OHM / min(values))
     plain = [v for v in values if v * rho <= r_max * (1 + 1e-9)]
-    reach = 0.99 * (2 * r_max + r_max * r_max / MIN_OHM)  # a T-network's largest R_eq
+    reach = 0.99 * t_network_reach_ohm(options.resistor_series, r_max, MIN_OHM)
     rho = max(min(rho, reach / max(values)), MIN_OHM / min(values))
     room = min(r_max / (max(plain) * rho), reach / (max(values) * rho))  # no clamp after it
     return rho * best_scale(

@@ -268,8 +268,8 @@ def is_t_network(circuit: Circuit, group: tuple[str, ...]) -> bool:
 
 def transresistance_ohm(parts: tuple[Part, ...]) -> float:
     """Series resistance of a group, or ``R1 + R2 + R1 R2 / R3`` for a T-network: R1 from
-    the source to the mid node, R2 on to the junction, then R3 (one part or a series pair)
-    from the mid node to ground."""
+    the source to the mid node, R2 on to the junction, then R3 (one to three parts in
+    series) from the mid node to ground."""
     if len(parts) >= 3 and GROUND in parts[-1].nets:
         r1, r2 = parts[0].ohm, parts[1].ohm
         r3 = sum(p.ohm for p in parts[2:])

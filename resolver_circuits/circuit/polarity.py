@@ -92,15 +92,16 @@ def _plan_with(resolver: Resolver, basis: Basis, bounds: Bounds, forced: dict[in
     while pending:
         if _plan_ready_nodes(state, pending):
             continue
-        targets = [basis.arguments[k] * s for k in pending for s in _signs(state, k)]
-        added = _best_inverters(state, targets)
+        wanted = [(k, s) for k in pending for s in _signs(state, k)]
+        added, chosen = _best_inverters(state, [basis.arguments[k] * s for k, s in wanted])
         if not added:
             raise CircuitError(
                 f"no polarity plan feeds node x{pending[0] + 1}, even with inverted inputs and "
                 "rectifier branches"
             )
+        node = wanted[chosen][0]
         for inverted in added:
-            state.add_inverter(inverted, f"needed: no plan feeds node x{pending[0] + 1} without it")
+            state.add_inverter(inverted, f"needed: no plan feeds node x{node + 1} without it")
     _plan_outputs(state)
     return state.plan()
 
@@ -142,36 +143,36 @@ def _candidates(state: _State) -> list[Source]:
     return [s for s in options if s not in state.sources]
 
 
-def _best_inverters(state: _State, targets: list[np.ndarray]) -> list[Source]:
-    """The inverters to add. Every candidate is offered at a heavy penalty, so each target
-    takes only the inverters it cannot do without; the smallest such set wins (ties: the one
-    the other targets need most). Else the fewest torque inverters that give one target every
-    torque term it has."""
+def _best_inverters(state: _State, targets: list[np.ndarray]) -> tuple[list[Source], int]:
+    """The inverters to add, and the target they are for. Every candidate is offered at a
+    heavy penalty, so each target takes only the inverters it cannot do without; the smallest
+    such set wins (ties: the one the other targets need most). Else the fewest torque
+    inverters that give one target every torque term it has. ([], -1): none helps."""
     candidates = _candidates(state)
     pool, penalised = [*state.sources, *candidates], frozenset(candidates)
-    needs: list[tuple[Source, ...]] = []
-    for target in targets:
+    needs: list[tuple[tuple[Source, ...], int]] = []
+    for position, target in enumerate(targets):
         inputs = solve_junction(state.basis, target, pool, state.bounds, penalised)
         used = tuple(s for s, _ in inputs or () if s in penalised)
         if used:
-            needs.append(used)
+            needs.append((used, position))
     if needs:
-        demand = {c: sum(c in used for used in needs) for c in candidates}
+        demand = {c: sum(c in used for used, _ in needs) for c in candidates}
 
-        def rank(used: tuple[Source, ...]) -> tuple[int, int]:
-            return (len(used), -sum(demand[c] for c in used))
+        def rank(need: tuple[tuple[Source, ...], int]) -> tuple[int, int]:
+            return (len(need[0]), -sum(demand[c] for c in need[0]))
 
-        chosen: tuple[Source, ...] = min(needs, key=rank)
-        return list(chosen)
+        chosen, position = min(needs, key=rank)
+        return list(chosen), position
     n = state.basis.n_joints
-    options = []
-    for target in targets:
+    options: list[tuple[list[Source], int]] = []
+    for position, target in enumerate(targets):
         # Branches bring linear by-products of either sign: every torque term of the target.
         needed = [Source(SourceKind.INVERTED_TORQUE, j) for j in range(n) if abs(target[j]) > 1e-12]
         needed = [s for s in needed if s not in state.sources]
         if needed:
-            options.append(needed)
-    return min(options, key=len) if options else []
+            options.append((needed, position))
+    return min(options, key=lambda o: len(o[0])) if options else ([], -1)
 
 
 def _plan_outputs(state: _State) -> None:
@@ -190,7 +191,7 @@ def _plan_outputs(state: _State) -> None:
         missing = [targets[t] for t in targets if t not in solved]
         if not missing:
             break
-        added = _best_inverters(state, missing)
+        added, _ = _best_inverters(state, missing)
         if not added:
             name = resolver.structure.tendons[next(t for t in targets if t not in solved)]
             raise CircuitError(

@@ -38,7 +38,8 @@ def input_conductance_s(circuit: Circuit) -> dict[str, float]:
 
 
 def _box(circuit: Circuit, rng: np.random.Generator) -> dict[str, FloatArray]:
-    """Input volts over the box: uniform points and every torque vertex at both bias ends."""
+    """Input volts over the box: uniform points and the torque vertices at both bias ends (all
+    of them up to 10 joints; beyond, those of the first 10 joints, the others at -1)."""
     torques = circuit.interface.torque_pins
     n = len(torques)
     codes = (np.arange(2 ** min(n, 10))[:, None] >> np.arange(n)[None, :] & 1) * 2.0 - 1.0

@@ -55,27 +55,10 @@ class SourceKind(enum.Enum):
         return self in (SourceKind.BIAS, SourceKind.INVERTED_BIAS)
 
     @property
-    def is_rectifier(self) -> bool:
-        """A rectifier branch or a signal derived from one (the node's level counts)."""
-        return self in _RECTIFIED
-
-    @property
     def is_pin(self) -> bool:
         return self in (SourceKind.TORQUE, SourceKind.BIAS)
 
 
-_RECTIFIED = frozenset(
-    (
-        SourceKind.RECT_NEG,
-        SourceKind.RECT_POS,
-        SourceKind.INVERTED_RECT_NEG,
-        SourceKind.INVERTED_RECT_POS,
-        SourceKind.HALF_NEG,
-        SourceKind.HALF_POS,
-        SourceKind.ABS,
-        SourceKind.INVERTED_ABS,
-    )
-)
 #: What an inverter of each invertible kind produces.
 INVERSE = {
     SourceKind.TORQUE: SourceKind.INVERTED_TORQUE,

@@ -8,7 +8,8 @@ cheapest sound technique, tried in this order:
    ideal-model goal), weakest first; the bound uses each junction's sensitivity, the largest
    change of any output per newton at that junction (a rectifier passes changes at most 1:1);
 2. **replan** the junction without its weakest input, from other signals (exact; kept only
-   when it fits and cancels no more than allowed, see ``circuit.cancellation``);
+   when it fits and cancels no more than allowed, see ``circuit.cancellation``; the default
+   lowering only: the literal one keeps its equations as written);
 3. **scale**: lower the volts per newton of some internal signals (rectifier branches, summer
    and inverter outputs: an inverter then becomes an attenuation stage), chosen jointly for the
    whole circuit by a linear program in log space, so that every junction fits; no signal goes
@@ -32,7 +33,7 @@ from scipy.sparse import coo_matrix
 from resolver_circuits.circuit.bounds import Bounds
 from resolver_circuits.circuit.cancellation import MAX_CANCELLATION, cancellation, junction_peak
 from resolver_circuits.circuit.junctions import MIN_OHM, relative_values, spread
-from resolver_circuits.circuit.model import Role
+from resolver_circuits.circuit.model import Lowering, Role
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.plan import Junction, Plan, replan
 from resolver_circuits.circuit.scaling import Scaling
@@ -75,7 +76,9 @@ def fit(
     limit = options.resistor_max_ohm / MIN_OHM
     full_scale_n = options.signal_full_scale_v / scaling.force_v_per_n
     plan, dropped, drops = drop_negligible(structure, plan, scaling, limit, full_scale_n)
-    plan, replans = narrow(basis, bounds, plan, scaling, limit, structure.n_joints)
+    replans: tuple[TechniqueUse, ...] = ()
+    if options.lowering == Lowering.FOLDED.value:  # the literal one keeps its sums as written
+        plan, replans = narrow(structure, basis, bounds, plan, scaling, limit)
     scaling, scales = fit_scales(structure, plan, scaling, options, limit)
     return Fitted(plan, scaling, (*drops, *replans, *scales), dropped)
 
@@ -139,7 +142,7 @@ def drop_negligible(
 
 
 def narrow(
-    basis: Basis, bounds: Bounds, plan: Plan, scaling: Scaling, limit: float, n_joints: int
+    structure: Structure, basis: Basis, bounds: Bounds, plan: Plan, scaling: Scaling, limit: float
 ) -> tuple[Plan, tuple[TechniqueUse, ...]]:
     """Re-plan junctions whose ratio exceeds the range without their weakest inputs (largest
     resistors), keeping the result only if it then fits."""
@@ -152,16 +155,17 @@ def narrow(
         for _ in range(MAX_REPLANS):
             inputs, _ = relative_values(junction, scaling)
             excluded.add(junction.inputs[int(np.argmax(inputs))][0])
-            narrowed = replan(basis, trial, position, excluded, n_joints, bounds)
+            narrowed = replan(basis, trial, position, excluded, structure.n_joints, bounds)
             if narrowed is None:
                 break
             trial, junction = narrowed, narrowed.junctions[position]
-            allowed = max(MAX_CANCELLATION, cancellation(original, original.inputs, bounds, peak))
-            if cancellation(junction, junction.inputs, bounds, peak) > allowed:
+            allowed = max(MAX_CANCELLATION, cancellation(original.inputs, bounds, peak))
+            if cancellation(junction.inputs, bounds, peak) > allowed:
                 break  # exact, but it would cancel large terms: worse for accuracy
             if spread(junction, scaling) <= limit:
                 plan = trial
-                detail = "re-solved without " + ", ".join(sorted(s.kind.value for s in excluded))
+                without = sorted(source_text(structure, s) for s in excluded)
+                detail = "re-solved without " + ", ".join(without)
                 uses.append(TechniqueUse(original.name, Technique.REPLANNED, detail))
                 break
     return plan, tuple(uses)

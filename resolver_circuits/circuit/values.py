@@ -32,7 +32,8 @@ TABLES: dict[str, np.ndarray] = {
 
 @dataclass(frozen=True, slots=True)
 class Realised:
-    """One designed resistance realised as one or two E-series parts in series."""
+    """One designed resistance realised as one to three E-series parts in series (three only
+    once the matching is tightened below ``TRIPLE_THRESHOLD``)."""
 
     target_ohm: float
     parts_ohm: tuple[float, ...]
@@ -54,7 +55,7 @@ class TNetwork:
     Attributes:
         target_ohm: the designed equivalent resistance.
         series_ohm: R1 (source side) and R2 (junction side), one E-series value each.
-        shunt: R3 from the mid node to ground (one part or a series pair).
+        shunt: R3 from the mid node to ground (one to three parts in series).
     """
 
     target_ohm: float
@@ -193,6 +194,14 @@ def t_network(
         return None
     shunt = realise(series, shunt_ohm, pair_threshold, allow_pairs=True)
     return TNetwork(ohm, (arm, arm), shunt)
+
+
+def t_network_reach_ohm(series: str, max_ohm: float, min_ohm: float) -> float:
+    """The largest equivalent a T-network of parts within ``min_ohm..max_ohm`` reaches: both
+    arms at the largest series value up to ``max_ohm``, the shunt at ``min_ohm``."""
+    table = TABLES[series]
+    arm = float(table[int(np.searchsorted(table, max_ohm * (1 + 1e-12), side="right")) - 1])
+    return 2 * arm + arm * arm / min_ohm
 
 
 def format_ohm(ohm: float) -> str:

@@ -84,7 +84,8 @@ def build(spec: Spec, tree: str | None = None, options: CircuitOptions | None = 
 
     When E-series rounding alone would exceed ``NOMINAL_BUDGET_PCT_FS``, the value matching is
     tightened (the series-pair threshold halved) and the values realised again (the plan and
-    scaling stay), a few times; ``NOMINAL_BUDGET_PCT_FS`` is half the ideal-model goal.
+    scaling stay), a few times, and the attempt with the smallest nominal error is kept;
+    ``NOMINAL_BUDGET_PCT_FS`` is half the ideal-model goal.
     """
     resolver = derive(spec.structure, tree=tree)
     options = options or spec.circuit

@@ -113,11 +113,12 @@ def _groups(board: Board, physical: dict[str, Physical]) -> list[list[Block]]:
     if len(blocks) > 1:  # shared inverters, then each structure block's stages together
         groups.append(stages([Role.INVERTER], blocks={None}))
         selections = [{block} for block in blocks]
-    levels = sorted({s.level for s in circuit.stages if s.role is Role.NODE})
-    known = (Role.INVERTER, Role.NODE, Role.BUFFER)
+    inner = [Role.NODE, Role.SUMMER]  # rectifiers and the literal lowering's summers
+    levels = sorted({s.level for s in circuit.stages if s.role in inner})
+    known = (Role.INVERTER, Role.BUFFER, *inner)
     for selection in selections:
         groups.append(stages([Role.INVERTER], blocks=selection))
-        groups += [stages([Role.NODE], level, selection) for level in levels]
+        groups += [stages(inner, level, selection) for level in levels]
         groups.append(stages([r for r in Role if r not in known], blocks=selection))
     power: list[Block] = []
     for package in circuit.parts_of(PartKind.OPAMP):

@@ -84,9 +84,10 @@ def _stage_groups(
     inner = (Role.NODE, Role.SUMMER)
     for level in sorted({s.level for s in stages if s.role in inner}):
         nodes = [s for s in stages if s.role in inner and s.level == level]
+        kind = "rectifier " if all(s.role is Role.NODE for s in nodes) else ""
         groups.append(
             _Group(
-                f"{prefix}rectifier level {level}",
+                f"{prefix}{kind}level {level}",
                 [stage_cell(circuit, s, label_w) for s in nodes],
             )
         )
