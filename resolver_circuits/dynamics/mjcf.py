@@ -46,6 +46,32 @@ class LoadedModel:
     dropped_actuators: str = ""
 
 
+def whole_steps(duration_s: float, timestep_s: float, timestep: str, fix: str = "") -> int:
+    """The MuJoCo timesteps in one control period; a period that is not a whole number of
+    them is a ``SpecError`` naming the ``timestep`` and, if given, how to ``fix`` it."""
+    steps = round(duration_s / timestep_s)
+    if steps < 1 or abs(steps * timestep_s - duration_s) > 1e-9 * duration_s:
+        raise SpecError(
+            f"control period {duration_s} s is not a multiple of {timestep} {timestep_s} s{fix}"
+        )
+    return steps
+
+
+def forward_qacc(model: mujoco.MjModel, data: mujoco.MjData, dofs: Sequence[int]) -> FloatArray:
+    """MuJoCo's joint accelerations of the loaded state and controls (``mj_forward``)."""
+    mujoco.mj_forward(model, data)
+    return np.array(data.qacc[list(dofs)])
+
+
+def step_state(
+    model: mujoco.MjModel, data: mujoco.MjData, dofs: Sequence[int], steps: int
+) -> tuple[FloatArray, FloatArray]:
+    """(qpos, qvel) of the joints after ``steps`` MuJoCo steps from the loaded state."""
+    mujoco.mj_step(model, data, nstep=steps)
+    index = list(dofs)
+    return np.array(data.qpos[index]), np.array(data.qvel[index])
+
+
 def _one_line(exc: BaseException) -> str:
     text = " ".join(line.strip() for line in str(exc).splitlines() if line.strip())
     return text or type(exc).__name__

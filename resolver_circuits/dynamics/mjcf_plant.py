@@ -61,21 +61,14 @@ class MjcfPlant:
     def acceleration(self, state: State, xi_nm: FloatArray) -> FloatArray:
         """MuJoCo's qacc for the state and motor torques."""
         self._load(state, xi_nm)
-        mujoco.mj_forward(self.model, self.data)
-        return np.array(self.data.qacc[list(self.dof_index)])
+        return mjcf.forward_qacc(self.model, self.data, self.dof_index)
 
     def advance(self, state: State, xi_nm: FloatArray, duration_s: float) -> State:
         """Step MuJoCo for ``duration_s`` (a whole number of timesteps)."""
-        steps = round(duration_s / self.timestep_s)
-        if steps < 1 or abs(steps * self.timestep_s - duration_s) > 1e-9 * duration_s:
-            raise SpecError(
-                f"control period {duration_s} s is not a multiple of the MJCF timestep "
-                f"{self.timestep_s} s; set <option timestep> to a divisor of it"
-            )
+        fix = "; set <option timestep> to a divisor of it"
+        steps = mjcf.whole_steps(duration_s, self.timestep_s, "the MJCF timestep", fix)
         self._load(state, xi_nm)
-        mujoco.mj_step(self.model, self.data, nstep=steps)
-        index = list(self.dof_index)
-        return np.array(self.data.qpos[index]), np.array(self.data.qvel[index])
+        return mjcf.step_state(self.model, self.data, self.dof_index, steps)
 
     def tendon_forces_n(self, state: State, xi_nm: FloatArray) -> FloatArray:
         """Cable tensions as MuJoCo sees them: the motors' (clamped) pull plus the reflected

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from resolver_circuits.dynamics.mjcf import tendon_jacobian
+from resolver_circuits.dynamics.mjcf import forward_qacc, step_state, tendon_jacobian, whole_steps
 from resolver_circuits.dynamics.model import Manipulator
 from resolver_circuits.dynamics.transmission import Transmission
 from resolver_circuits.errors import SpecError
@@ -76,20 +76,13 @@ class MujocoTendonPlant:
     def acceleration(self, state: State, xi_nm: FloatArray) -> FloatArray:
         """MuJoCo's qacc for the state and motor torques."""
         self._load(state, xi_nm)
-        mujoco.mj_forward(self.model, self.data)
-        return np.array(self.data.qacc[list(self.dof_index)])
+        return forward_qacc(self.model, self.data, self.dof_index)
 
     def advance(self, state: State, xi_nm: FloatArray, duration_s: float) -> State:
         """Step MuJoCo's RK4 for ``duration_s`` (a whole number of timesteps)."""
-        steps = round(duration_s / self.timestep_s)
-        if steps < 1 or abs(steps * self.timestep_s - duration_s) > 1e-9 * duration_s:
-            raise SpecError(
-                f"control period {duration_s} s is not a multiple of timestep {self.timestep_s} s"
-            )
+        steps = whole_steps(duration_s, self.timestep_s, "timestep")
         self._load(state, xi_nm)
-        mujoco.mj_step(self.model, self.data, nstep=steps)
-        index = list(self.dof_index)
-        return np.array(self.data.qpos[index]), np.array(self.data.qvel[index])
+        return step_state(self.model, self.data, self.dof_index, steps)
 
     def tendon_forces_n(self, state: State, xi_nm: FloatArray) -> FloatArray:
         """Tendon tensions as MuJoCo sees them: ctrl - armature s'' - damping s'.
