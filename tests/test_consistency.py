@@ -19,7 +19,7 @@ from resolver_circuits.circuit.model import Circuit, PartKind
 from resolver_circuits.hardware.board import bare_board, board_of, title_block
 from resolver_circuits.hardware.bom import bom_rows
 from resolver_circuits.hardware.netlist import write_netlist
-from resolver_circuits.hardware.schematic.check import drawn_terminals, model_terminals
+from resolver_circuits.hardware.schematic.check import Key, drawn_terminals, model_terminals
 from resolver_circuits.hardware.schematic.draw import sheet_drawing
 from resolver_circuits.hardware.schematic.geometry import (
     ConnectorBox,
@@ -62,12 +62,9 @@ def _check(circuit: Circuit) -> None:
     _check_connections(circuit)
 
 
-def _check_connections(circuit: Circuit) -> None:
-    schematic = layout_schematic(circuit)
-    found, order = drawn_terminals(schematic)
-    model = model_terminals(circuit)
-    assert len(order) == len(set(order)), "a terminal is drawn twice"
-    assert set(model) == {k for k in found if k[0] != "wire"}
+def _assert_same_nets(found: dict[Key, object], model: dict[Key, str]) -> dict[object, set[str]]:
+    """Every drawn connected component carries exactly one model net, and each net one
+    component; returns the nets of each component."""
     net_of: dict[object, set[str]] = {}
     component_of: dict[str, set[object]] = {}
     for key, net in model.items():
@@ -75,6 +72,16 @@ def _check_connections(circuit: Circuit) -> None:
         component_of.setdefault(net, set()).add(found[key])
     assert {c: n for c, n in net_of.items() if len(n) > 1} == {}, "drawing shorts nets"
     assert {n: c for n, c in component_of.items() if len(c) > 1} == {}, "drawing splits a net"
+    return net_of
+
+
+def _check_connections(circuit: Circuit) -> None:
+    schematic = layout_schematic(circuit)
+    found, order = drawn_terminals(schematic)
+    model = model_terminals(circuit)
+    assert len(order) == len(set(order)), "a terminal is drawn twice"
+    assert set(model) == {k for k in found if k[0] != "wire"}
+    net_of = _assert_same_nets(found, model)
     wires = [
         (s.number, k, i)
         for s in schematic.sheets
@@ -153,13 +160,7 @@ def test_board_extras_are_drawn_and_wired(name: str) -> None:
     found, order = drawn_terminals(schematic)
     model = model_terminals(board)
     assert len(order) == len(set(order)) and set(model) == {k for k in found if k[0] != "wire"}
-    net_of: dict[object, set[str]] = {}
-    component_of: dict[str, set[object]] = {}
-    for key, net in model.items():
-        net_of.setdefault(found[key], set()).add(net)
-        component_of.setdefault(net, set()).add(found[key])
-    assert {c: n for c, n in net_of.items() if len(n) > 1} == {}, "drawing shorts nets"
-    assert {n: c for n, c in component_of.items() if len(c) > 1} == {}, "drawing splits a net"
+    _assert_same_nets(found, model)
     for sheet in schematic.sheets:
         boxes = [(i, extent(i)) for i in sheet.items]
         boxes = [(i, b) for i, b in boxes if b is not None]

@@ -230,6 +230,18 @@ def stage_block(b: Builder, stage: Stage, package: str, unit: int) -> Block:
     return b.block(x_right + 4 + max(label_room(n) for n in names), y_end + 4)
 
 
+def _follower_loop(b: Builder, out: GridPoint, minus: GridPoint, y: int) -> None:
+    """The output wired back over the section's body to its - input (a unity-gain follower)."""
+    b.wire(
+        out,
+        (out[0] + 2, out[1]),
+        (out[0] + 2, y - 6),
+        (minus[0] - 2, y - 6),
+        (minus[0] - 2, minus[1]),
+        minus,
+    )
+
+
 def buffer_block(b: Builder, stage: Stage, pin: str, package: str, unit: int) -> Block:
     """A unity-gain input buffer: ``pin`` on the + input, the output back to the - input."""
     top = b.title([f"{stage.name} ({stage.section}): unity-gain input buffer"])
@@ -241,14 +253,7 @@ def buffer_block(b: Builder, stage: Stage, pin: str, package: str, unit: int) ->
     out = next(p for p in pins.values() if p[0] > x)
     b.wire((left, plus[1]), plus)
     b.label(pin, (left, plus[1]), 180)
-    b.wire(
-        out,
-        (out[0] + 2, out[1]),
-        (out[0] + 2, y - 6),
-        (minus[0] - 2, y - 6),
-        (minus[0] - 2, minus[1]),
-        minus,
-    )
+    _follower_loop(b, out, minus, y)
     net = stage.outputs[0]
     b.wire((out[0] + 2, out[1]), (out[0] + 4, out[1]))
     b.label(net, (out[0] + 4, out[1]))
@@ -262,14 +267,7 @@ def tie_block(b: Builder, section: str, package: str, unit: int) -> Block:
     pins = _opamp(b, package, unit, (x, y))
     minus = next(p for p in pins.values() if p[1] < y)
     out = next(p for p in pins.values() if p[0] > x)
-    b.wire(
-        out,
-        (out[0] + 2, out[1]),
-        (out[0] + 2, y - 6),
-        (minus[0] - 2, y - 6),
-        (minus[0] - 2, minus[1]),
-        minus,
-    )
+    _follower_loop(b, out, minus, y)
     return b.block(out[0] + 10, y + 8)
 
 
