@@ -295,12 +295,13 @@ def _absolute_lines(c: Circuit) -> list[str]:
         "Where each \\|x\\| is formed (O+(x) + O-(x) = \\|x\\|, inside a summing junction):",
         "",
     ]
+    by_name = {s.name: s for s in c.stages}
     for stage, nodes in c.absolutes:
-        section = next(s.section for s in c.stages if s.name == stage)
         for k in nodes:
+            _, neg, pos = by_name[f"X{k + 1}"].outputs  # the node's rectifier branches
             lines.append(
-                f"- \\|x{k + 1}\\| at the summing junction of {stage} ({section}), from the "
-                f"branches n_x{k + 1}_neg and n_x{k + 1}_pos of X{k + 1}"
+                f"- \\|x{k + 1}\\| at the summing junction of {stage} "
+                f"({by_name[stage].section}), from the branches {neg} and {pos} of X{k + 1}"
             )
     return lines
 
