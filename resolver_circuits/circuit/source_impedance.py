@@ -51,10 +51,15 @@ def _box(circuit: Circuit, rng: np.random.Generator) -> dict[str, FloatArray]:
     return volts
 
 
-def _error_per_step(circuit: Circuit, pin: str, relative: bool) -> float:
-    """Worst output error (% FS) per unit gain error (``relative``) or per volt of shift."""
-    volts = _box(circuit, np.random.default_rng(0))
-    base = evaluate_circuit(circuit, volts)
+def _error_per_step(
+    circuit: Circuit,
+    volts: dict[str, FloatArray],
+    base: dict[str, FloatArray],
+    pin: str,
+    relative: bool,
+) -> float:
+    """Worst output error (% FS) per unit gain error (``relative``) or per volt of shift, from
+    the box ``volts`` and the circuit's nets there (``base``)."""
     moved = dict(volts)
     moved[pin] = volts[pin] * (1.0 - _STEP) if relative else volts[pin] - _STEP
     shifted = evaluate_circuit(circuit, moved)
@@ -71,14 +76,17 @@ def source_limits(circuit: Circuit, goal_pct_fs: float) -> dict[str, float]:
     share = SOURCE_BUDGET_FRACTION * goal_pct_fs / len(pins)
     grade = circuit.options.grade
     bias_a = max(grade.bias_current_hot_a, grade.bias_current_a.worst or 0.0)
+    volts = _box(circuit, np.random.default_rng(0))
+    base = evaluate_circuit(circuit, volts)
     limits: dict[str, float] = {}
     for pin, conductance in input_conductance_s(circuit).items():
         if conductance > 0:
-            error = min(share / max(_error_per_step(circuit, pin, True), 1e-12), 0.5)
+            per_step = _error_per_step(circuit, volts, base, pin, True)
+            error = min(share / max(per_step, 1e-12), 0.5)
             limits[pin] = error / (conductance * (1.0 - error))
         elif bias_a > 0 and opamp(circuit.options.opamp).key != "ideal":
-            volts = share / max(_error_per_step(circuit, pin, False), 1e-12)
-            limits[pin] = volts / bias_a
+            per_step = _error_per_step(circuit, volts, base, pin, False)
+            limits[pin] = share / max(per_step, 1e-12) / bias_a
         else:
             limits[pin] = math.inf
     return limits
