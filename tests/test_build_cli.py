@@ -27,6 +27,7 @@ def test_build_writes_the_kicad_project(tmp_path: Path) -> None:
     assert "J1" not in sch and "TP1" not in sch
 
 
+@pytest.mark.slow
 def test_board_extras_and_assembly_bom(tmp_path: Path) -> None:
     status, _, _ = _build(tmp_path, "--board", "--bom-format", "assembly", "--revision", "B2")
     assert status == 0

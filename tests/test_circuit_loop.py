@@ -108,7 +108,7 @@ def test_import_build_simulate_circuit_in_the_loop_chain(
     monkeypatch.chdir(tmp_path)
     model = str(resources.files("resolver_circuits") / "scenarios" / "finger2.xml")
     assert main(["import", model, "-o", "finger.toml"]) == 0
-    assert main(["build", "finger.toml", "-o", "out"]) == 0
+    assert main(["build", "finger.toml", "-o", "out", "--grade", "OPA4277UA"]) == 0
     argv = ["simulate", "finger2", "--circuit-in-loop", "-o", "sim-out", "--t-stop", "0.3"]
     files = ["--netlist", "out/finger2.cir", "--interface", "out/interface.json"]
     assert main([*argv, *files]) == 0

@@ -104,8 +104,7 @@ def test_seeded_structures_up_to_eight_joints_meet_the_dc_goals(
         _meets_the_goals(sample_spec(kind, seed, n), session)
 
 
-@pytest.mark.parametrize(
-    "name", ["fully-coupled", *(pytest.param(b, marks=pytest.mark.slow) for b in BUILTINS[:3])]
-)
+@pytest.mark.slow
+@pytest.mark.parametrize("name", BUILTINS)
 def test_direct_lowering_meets_the_dc_goals(name: str, session: NgspiceSession) -> None:
     _meets_the_goals(builtin(name), session, lowering="direct")

@@ -60,16 +60,15 @@ def test_robots_figures_in_docs_are_current() -> None:
 def test_kicad_example_project_and_doc_images_are_current() -> None:
     from resolver_circuits.commands.artifacts import doc_files
 
-    docs = doc_files()
+    docs = doc_files(image_formats=("svg",))  # PNG rasterisation differs across freetype builds
     for name, data in docs["kicad"].items():
         path = ROOT / "docs" / "kicad" / name
         assert path.is_file() and path.read_bytes() == data, f"docs/kicad/{name}: make generated"
     for name, data in docs["images"].items():
         path = ROOT / "docs" / "images" / name
-        if name.endswith(".svg"):  # PNG rasterisation may differ across freetype builds
-            assert path.read_bytes() == data, f"docs/images/{name}: make generated"
-        else:
-            assert path.is_file(), f"docs/images/{name}: make generated"
+        assert path.read_bytes() == data, f"docs/images/{name}: make generated"
+        png = path.with_suffix(".png")
+        assert png.is_file(), f"docs/images/{png.name}: make generated"
 
 
 def test_interface_example_in_docs_is_the_shipped_file() -> None:

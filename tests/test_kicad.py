@@ -225,6 +225,7 @@ def test_random_structures_in_kicad(structure: object) -> None:
     ("kind", "seed", "n", "lowering"),
     [("moment-arms", 17, 3, "folded"), ("real", 4, 3, "direct")],
 )
+@pytest.mark.slow
 def test_t_networks_and_direct_stages_in_kicad(
     kind: str, seed: int, n: int, lowering: str, tmp_path: Path
 ) -> None:

@@ -51,10 +51,8 @@ def _agree(expected: float, shown: str, what: str) -> None:
     assert math.isclose(_number(shown), expected, rel_tol=5e-3), (what, shown, expected)
 
 
-@pytest.mark.parametrize(
-    "name",
-    [n if n == "one-dof" else pytest.param(n, marks=pytest.mark.slow) for n in BUILTINS],
-)
+@pytest.mark.slow
+@pytest.mark.parametrize("name", BUILTINS)
 def test_every_file_of_a_build_shows_the_same_parts(name: str, tmp_path: Path) -> None:
     out = tmp_path / name
     assert main(["build", name, "-o", str(out), "--board", "--grade", "OPA4277UA"]) == 0

@@ -38,6 +38,7 @@ def test_malformed_scheduler_addresses_are_one_line(address: str) -> None:
     assert "\n" not in str(caught.value)
 
 
+@pytest.mark.slow
 def test_a_scheduler_that_does_not_answer_is_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(parallel, "SCHEDULER_TIMEOUT_S", 1)
     runs = parallel.parallel_map(abs, [(-1,)], 1, "tcp://127.0.0.1:1")

@@ -193,6 +193,7 @@ def test_output_is_deterministic() -> None:
     assert a.startswith(b"<svg") and a == block_diagram_image(_circuit())
 
 
+@pytest.mark.slow
 def test_png_is_deterministic() -> None:
     circuit = _circuit("one-dof")
     first, second = schematic_images(circuit, "png"), schematic_images(circuit, "png")

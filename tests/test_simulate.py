@@ -30,6 +30,7 @@ def summary(out: Path) -> dict[str, object]:
     return data
 
 
+@pytest.mark.slow
 def test_default_scenario_with_the_behavioural_circuit(tmp_path: Path) -> None:
     out = tmp_path / "run"
     argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.3", "--opamp", "behavioral"]
@@ -69,6 +70,7 @@ def _keys(document: object) -> set[str]:
     return keys
 
 
+@pytest.mark.slow
 def test_the_circuit_is_checked_by_default(tmp_path: Path) -> None:
     out = tmp_path / "default"
     assert main(["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]) == 0

@@ -55,12 +55,13 @@ def shipped_netlists() -> dict[str, str]:
     return files
 
 
-def doc_files() -> dict[str, dict[str, bytes]]:
+def doc_files(image_formats: tuple[str, ...] = ("svg", "png")) -> dict[str, dict[str, bytes]]:
     """``docs/kicad/`` (the KiCad project and BOM of ``build fully-coupled --board``) and the
-    schematic and block-diagram images of ``docs/images/``, all from one build's board."""
+    schematic and block-diagram images of ``docs/images/`` in ``image_formats``, all from one
+    build's board."""
     spec = builtin(DOC_STRUCTURE)
     buffered = replace(spec.circuit, input_buffers=True)  # as build --board has it
     board = board_of_build(build(spec, options=buffered), extras=True)
     kicad = {name: text.encode("utf-8") for name, text in kicad_files(board).items()}
     kicad["bom.csv"] = write_bom_csv(bom_rows(board)).encode("utf-8")
-    return {"kicad": kicad, "images": doc_images(board, DOC_STRUCTURE)}
+    return {"kicad": kicad, "images": doc_images(board, DOC_STRUCTURE, image_formats)}

@@ -54,7 +54,7 @@ class EquationFinder:
             budget -= comb(len(self.block.joints), size)
             if budget < 0:
                 break
-            for subset in combinations(self.block.joints, size):
+            for subset in self._rank_deficient(size, outside):
                 equation = self._from_rows(subset, outside)
                 if equation is not None and self._splits(equation, group):
                     found.append(equation)
@@ -62,13 +62,21 @@ class EquationFinder:
                 return found[:MAX_CANDIDATES]
         return list(self._two_tendon_equations(group, other))[:MAX_CANDIDATES]
 
+    def _rank_deficient(self, size: int, outside: list[int]) -> Iterator[tuple[int, ...]]:
+        """The row subsets of ``size`` whose rows restricted to ``outside`` have rank size - 1
+        in floating point (one stacked rank computation; ``_from_rows`` checks exactly)."""
+        subsets = list(combinations(self.block.joints, size))
+        if not outside:
+            yield from subsets
+            return
+        stacked = self._array[np.ix_(range(self._array.shape[0]), outside)][np.array(subsets)]
+        ranks = np.linalg.matrix_rank(stacked)
+        yield from (subset for subset, r in zip(subsets, ranks, strict=True) if r == size - 1)
+
     def _from_rows(self, subset: tuple[int, ...], outside: list[int]) -> Equation | None:
         """The combination of exactly these rows that vanishes on ``outside``, if it is unique."""
         if not outside:
             return self.orient(self._unit_rows(subset)) if len(subset) == 1 else None
-        block = self._array[np.ix_(subset, outside)]
-        if np.linalg.matrix_rank(block) != len(subset) - 1:  # float pre-check, exact below
-            return None
         constraints: Matrix = tuple(
             tuple(self.structure.matrix[i][j] for i in subset) for j in outside
         )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -77,8 +78,13 @@ class Resolver:
         return render(self, fmt, inline)
 
 
+#: Resolvers kept by ``derive`` (a pure function of structure and tree): a build, the part
+#: choice's candidates and a test module all derive the same structure's resolver once.
+DERIVED_KEPT = 64
+
+
 def derive(structure: Structure, tree: TreeChoice = None) -> Resolver:
-    """Derive the torque resolver of a structure.
+    """Derive the torque resolver of a structure (kept for repeated calls).
 
     Args:
         structure: a validated structure.
@@ -91,6 +97,17 @@ def derive(structure: Structure, tree: TreeChoice = None) -> Resolver:
     Raises:
         SpecError: the forced tree does not cover the structure's blocks.
     """
+    if tree is None or isinstance(tree, str):
+        return _derive_kept(structure, tree)
+    return _derive(structure, tree)
+
+
+@lru_cache(maxsize=DERIVED_KEPT)
+def _derive_kept(structure: Structure, tree: str | None) -> Resolver:
+    return _derive(structure, tree)
+
+
+def _derive(structure: Structure, tree: TreeChoice) -> Resolver:
     chosen = _forced_trees(structure, tree) if tree is not None else None
     trees: list[Tree] = []
     nodes: list[Node] = []

@@ -7,7 +7,10 @@ import math
 
 from resolver_circuits.circuit.compile import Build
 from resolver_circuits.jsontext import json_text
-from resolver_circuits.validation.assessment import Assessment, assessment_document
+from resolver_circuits.validation.assessment import Assessment
+from resolver_circuits.validation.assessment_document import assessment_document
+from resolver_circuits.validation.assessment_figures import assessment_figures
+from resolver_circuits.validation.assessment_markdown import assessment_markdown
 from resolver_circuits.validation.dc import Validation
 from resolver_circuits.validation.metrics import ValidationMetrics
 from resolver_circuits.validation.report_figures import FIGURES, figures
@@ -78,7 +81,7 @@ def report_markdown(
         lines.append(f"| {pin} | {_number(worst)} | {_number(rms)} | {bandwidth} | {settling} |")
     lines += ["", *(f"![{name}]({name})" for name in FIGURES), ""]
     if assessment is not None:
-        lines += assessment.markdown()
+        lines += assessment_markdown(assessment)
     return "\n".join(lines)
 
 
@@ -92,5 +95,5 @@ def validation_files(
     }
     files.update(figures(result, validation))
     if assessment is not None:
-        files.update(assessment.figures())
+        files.update(assessment_figures(assessment))
     return files

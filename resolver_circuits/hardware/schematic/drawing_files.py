@@ -28,11 +28,13 @@ def drawing_files(board: Board, bom_format: BomFormat = BomFormat.FULL) -> dict[
     return files
 
 
-def doc_images(board: Board, stem: str) -> dict[str, bytes]:
-    """A board's schematic sheets and block diagram as SVG and PNG, named ``<stem>-...``
-    (the images embedded in docs/schematic.md)."""
+def doc_images(
+    board: Board, stem: str, formats: tuple[str, ...] = ("svg", "png")
+) -> dict[str, bytes]:
+    """A board's schematic sheets and block diagram in ``formats`` (SVG and PNG), named
+    ``<stem>-...`` (the images embedded in docs/schematic.md)."""
     files: dict[str, bytes] = {}
-    for fmt in ("svg", "png"):
+    for fmt in formats:
         sheets = schematic_images(board, fmt)
         files.update(zip(sheet_names(f"{stem}-schematic.{fmt}", len(sheets)), sheets, strict=True))
         files[f"{stem}-block-diagram.{fmt}"] = block_diagram_image(board.circuit, fmt)
