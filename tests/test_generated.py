@@ -40,7 +40,7 @@ def test_dynamics_figures_in_docs_are_current(tmp_path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.spice
 def test_robots_figures_in_docs_are_current() -> None:
-    """docs/robots.md's figures (finger model, circuits in the loop, replay): `make generated`."""
+    """docs/robots.md's figures (finger model, the fingers' circuits in the loop, replay)."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location(
@@ -49,8 +49,8 @@ def test_robots_figures_in_docs_are_current() -> None:
     assert spec is not None and spec.loader is not None
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
-    figures = {**script.robots_figures(), **script.dynamics_figures()}
-    for name in ("finger2-model.svg", "paper-3dof-circuit-in-loop.svg", "finger2-replay.svg"):
+    figures = script.robots_figures()  # the paper-3dof figures: test_circuit_loop.py
+    for name in ("finger2-model.svg", "finger4-circuit-in-loop.svg", "finger2-replay.svg"):
         assert name in figures
     for name, data in sorted(figures.items()):
         committed = ROOT / "docs" / "images" / name
@@ -76,3 +76,18 @@ def test_interface_example_in_docs_is_the_shipped_file() -> None:
     example = text.split("```json\n", 1)[1].split("```", 1)[0]
     shipped = (ROOT / "netlists" / "one-dof.interface.json").read_text(encoding="utf-8")
     assert example == shipped, "update the interface.json example in docs/circuit.md"
+
+
+def test_the_docs_quote_the_spec_hash_of_the_files_they_show() -> None:
+    """docs/hardware.md's title-block example names the hash the committed KiCad files carry,
+    and that hash is the documented build's (computed here, not read from the files)."""
+    import re
+
+    from resolver_circuits.commands.artifacts import doc_build
+    from resolver_circuits.hardware.assembly import spec_hash
+
+    expected = spec_hash(doc_build().request)
+    quoted = re.findall(r"spec sha256 ([0-9a-f]+)", (ROOT / "docs" / "hardware.md").read_text())
+    sheet = (ROOT / "docs" / "kicad" / "fully-coupled.kicad_sch").read_text(encoding="utf-8")
+    assert quoted and set(quoted) == {expected}, "docs/hardware.md quotes a stale spec hash"
+    assert f'"spec sha256 {expected}"' in sheet, "docs/kicad is stale: make generated"

@@ -55,13 +55,17 @@ def shipped_netlists() -> dict[str, str]:
     return files
 
 
+def doc_build() -> Build:
+    """The build the documentation shows: ``build fully-coupled --board``'s circuit."""
+    spec = builtin(DOC_STRUCTURE)
+    return build(spec, options=replace(spec.circuit, input_buffers=True))  # as --board has it
+
+
 def doc_files(image_formats: tuple[str, ...] = ("svg", "png")) -> dict[str, dict[str, bytes]]:
     """``docs/kicad/`` (the KiCad project and BOM of ``build fully-coupled --board``) and the
     schematic and block-diagram images of ``docs/images/`` in ``image_formats``, all from one
     build's board."""
-    spec = builtin(DOC_STRUCTURE)
-    buffered = replace(spec.circuit, input_buffers=True)  # as build --board has it
-    board = board_of_build(build(spec, options=buffered), extras=True)
+    board = board_of_build(doc_build(), extras=True)
     kicad = {name: text.encode("utf-8") for name, text in kicad_files(board).items()}
     kicad["bom.csv"] = write_bom_csv(bom_rows(board)).encode("utf-8")
     return {"kicad": kicad, "images": doc_images(board, DOC_STRUCTURE, image_formats)}

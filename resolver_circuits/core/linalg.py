@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from fractions import Fraction
+from math import gcd, lcm
+from typing import cast
 
 import numpy as np
 
@@ -35,6 +37,8 @@ def rref(matrix: Sequence[Sequence[Scalar]]) -> tuple[list[list[Scalar]], list[i
     rows = [list(r) for r in matrix]
     n_cols = len(rows[0]) if rows else 0
     exact = is_exact(rows)
+    if exact:
+        return _exact_rref(rows, n_cols)
     scale = max((abs(float(x)) for r in rows for x in r), default=0.0)
     tol = 0.0 if exact else RANK_RTOL * max(scale, 1e-300) * max(len(rows), n_cols)
     pivots: list[int] = []
@@ -55,6 +59,44 @@ def rref(matrix: Sequence[Sequence[Scalar]]) -> tuple[list[list[Scalar]], list[i
         pivots.append(col)
         r += 1
     return rows, pivots
+
+
+def _exact_rref(rows: list[list[Scalar]], n_cols: int) -> tuple[list[list[Scalar]], list[int]]:
+    """The rref of a ``Fraction`` matrix by fraction-free elimination on integer rows (each
+    row scaled by its denominators' lcm, kept primitive); the rref is unique, so this is the
+    rref exact Gauss-Jordan gives, several times faster than ``Fraction`` arithmetic."""
+    work: list[list[int]] = []
+    for row in rows:
+        common = lcm(*(Fraction(x).denominator for x in row)) if row else 1
+        work.append([int(Fraction(x) * common) for x in row])
+    pivots: list[int] = []
+    r = 0
+    for col in range(n_cols):
+        if r == len(work):
+            break
+        found = next((i for i in range(r, len(work)) if work[i][col] != 0), None)
+        if found is None:
+            continue
+        work[r], work[found] = work[found], work[r]
+        top = work[r]
+        for i in range(len(work)):
+            factor = work[i][col]
+            if i != r and factor != 0:
+                pivot = top[col]
+                pairs = zip(work[i], top, strict=True)
+                work[i] = _primitive([pivot * a - factor * b for a, b in pairs])
+        pivots.append(col)
+        r += 1
+    reduced: list[list[Scalar]] = [
+        [Fraction(x, row[pivots[k]]) for x in row] if k < len(pivots) else [Fraction(0)] * n_cols
+        for k, row in enumerate(work)
+    ]
+    return reduced, pivots
+
+
+def _primitive(row: list[int]) -> list[int]:
+    divisor = gcd(*row)
+    return row if divisor in (0, 1) else [x // divisor for x in row]
 
 
 def rank(matrix: Sequence[Sequence[Scalar]]) -> int:
@@ -114,10 +156,22 @@ def solve(matrix: Sequence[Sequence[Scalar]], rhs: Sequence[Scalar]) -> Vector:
 
 def dot(a: Sequence[Scalar], b: Sequence[Scalar]) -> Scalar:
     """Inner product that keeps fractions exact."""
-    total: Scalar = Fraction(0) if is_exact([a, b]) else 0.0
-    for x, y in zip(a, b, strict=True):
-        total += x * y
-    return total
+    if not is_exact([a, b]):
+        total = 0.0
+        for x, y in zip(a, b, strict=True):
+            total += float(x) * float(y)
+        return total
+    num, den = 0, 1  # over one common denominator: a single reduction at the end
+    for x, y in zip(cast(Sequence[Fraction], a), cast(Sequence[Fraction], b), strict=True):
+        n = x.numerator * y.numerator
+        if n == 0:
+            continue
+        d = x.denominator * y.denominator
+        if d != den:
+            common = lcm(den, d)
+            num, n, den = num * (common // den), n * (common // d), common
+        num += n
+    return Fraction(num, den)
 
 
 def is_zero(x: Scalar, scale: float = 1.0) -> bool:
