@@ -10,6 +10,7 @@ designators and nets -> op-amp sections packed into packages.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -42,6 +43,9 @@ from resolver_circuits.core.resolver import Resolver
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.opamps import opamp
 
+#: Plans kept by ``design`` (the polarity plan solves one LP per junction and candidate).
+PLANS_KEPT = 32
+
 EquationLines = tuple[list[tuple[str, str]], list[tuple[str, str]]]
 
 
@@ -71,7 +75,7 @@ def design(resolver: Resolver, max_torque_nm: tuple[float, ...], options: Circui
     if lowering is Lowering.DIRECT:
         the_plan = direct_plan(resolver, basis)
     else:
-        the_plan = plan(resolver, basis, bounds)
+        the_plan = _folded_plan(resolver, tuple(max_torque_nm))
     scaling = scale(resolver, basis, bounds, the_plan, max_torque_nm, options)
     fitted = fit(resolver.structure, basis, bounds, the_plan, scaling, options)
     n = basis.n_joints
@@ -84,6 +88,15 @@ def design(resolver: Resolver, max_torque_nm: tuple[float, ...], options: Circui
         if j.role is Role.NODE and lowering is Lowering.FOLDED
     }
     return Design(fitted.plan, fitted.scaling, fitted.techniques, fitted.dropped, absolutes)
+
+
+@lru_cache(maxsize=PLANS_KEPT)
+def _folded_plan(resolver: Resolver, max_torque_nm: tuple[float, ...]) -> Plan:
+    """The default lowering's plan: a pure function of the resolver and the torque box, so the
+    part choice's candidates (which differ in parts, not in the box) share it."""
+    basis = basis_of(resolver)
+    t_max = np.array(max_torque_nm) / resolver.structure.radii_array()
+    return plan(resolver, basis, bounds_of(basis, t_max))
 
 
 def lower(
