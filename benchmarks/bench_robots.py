@@ -22,6 +22,7 @@ from resolver_circuits.dynamics.scenario import resolve_scenario
 from resolver_circuits.spec import builtin
 from resolver_circuits.validation.circuit_loop import loop_summary
 from resolver_circuits.validation.replay import replay
+from resolver_circuits.validation.replay_files import replay_files
 from resolver_circuits.validation.simulation import simulate
 from resolver_circuits.validation.torque_log import parse_torque_log
 from resolver_circuits.validation.transient import circuit_for
@@ -76,7 +77,7 @@ def long_replay(samples: int, model: str) -> None:
     parsed = time.perf_counter()
     result = replay(spec, (model, circuit_for(spec, model)), log)
     replayed = time.perf_counter()
-    files = result.files()
+    files = replay_files(result)
     written = time.perf_counter()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"replay of {samples} samples (1 kHz, fully-coupled, {model}, 2 workers):")

@@ -20,6 +20,7 @@ from resolver_circuits.dynamics.run_csv import trajectory_csv
 from resolver_circuits.dynamics.scenario import resolve_scenario, scenario_path
 from resolver_circuits.figures import svg_bytes
 from resolver_circuits.validation.replay import replay
+from resolver_circuits.validation.replay_files import replay_files
 from resolver_circuits.validation.simulation import simulate
 from resolver_circuits.validation.simulation_files import simulation_files
 from resolver_circuits.validation.torque_log import parse_torque_log
@@ -62,9 +63,9 @@ def robots_figures() -> dict[str, bytes]:
                 result.experiment.bias_n,
                 "finger2-with-pretension.csv",
             )
-            figures["finger2-replay.svg"] = _svgs(replay(scenario.spec, circuit, log).files())[
-                "replay.svg"
-            ]
+            figures["finger2-replay.svg"] = _svgs(
+                replay_files(replay(scenario.spec, circuit, log))
+            )["replay.svg"]
     return figures
 
 

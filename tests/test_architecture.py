@@ -184,3 +184,45 @@ def test_every_json_document_goes_through_the_one_writer() -> None:
                 assert not (isinstance(owner, ast.Name) and owner.id == "json"), (
                     f"{path}: json.{node.attr} outside jsontext.json_text"
                 )
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imported_modules(node: ast.Import | ast.ImportFrom, known: set[str]) -> list[str]:
+    if isinstance(node, ast.Import):
+        return [a.name for a in node.names if a.name.startswith("resolver_circuits")]
+    base = node.module or ""
+    if not base.startswith("resolver_circuits"):
+        return []
+    return [f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names]
+
+
+def test_package_imports_are_at_the_top_and_no_two_modules_import_each_other() -> None:
+    """No import of the package inside a function or an ``if TYPE_CHECKING`` block (a lazy
+    import is a cycle breaker), and the module graph of the top-level imports has no cycle."""
+    known = {_module_name(p) for p, _ in _trees()}
+    edges: dict[str, set[str]] = {}
+    for path, tree in _trees():
+        top = {id(n) for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import | ast.ImportFrom) and _imported_modules(node, known):
+                assert id(node) in top, f"{path}:{node.lineno}: import the package at the top"
+                edges.setdefault(_module_name(path), set()).update(
+                    m for m in _imported_modules(node, known) if m != _module_name(path)
+                )
+    state: dict[str, int] = {}  # 1 on the current path, 2 done
+
+    def visit(module: str, path: tuple[str, ...]) -> None:
+        state[module] = 1
+        for target in sorted(edges.get(module, ())):
+            assert state.get(target) != 1, f"import cycle: {' -> '.join((*path, target))}"
+            if target not in state:
+                visit(target, (*path, target))
+        state[module] = 2
+
+    for module in sorted(edges):
+        if module not in state:
+            visit(module, (module,))

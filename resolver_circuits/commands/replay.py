@@ -18,6 +18,7 @@ from resolver_circuits.errors import InputError
 from resolver_circuits.spec import resolve_spec
 from resolver_circuits.textfiles import read_text
 from resolver_circuits.validation.replay import check_full_scale, replay
+from resolver_circuits.validation.replay_files import replay_files
 from resolver_circuits.validation.torque_log import parse_torque_log
 
 
@@ -46,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     check_full_scale(log, bundle.interface)
     with tqdm(total=len(log.t_s), unit="sample", file=sys.stderr, disable=None) as bar:
         result = replay(spec, (label, bundle), log, bar.update)
-    paths = write_files(args.output, result.files())
+    paths = write_files(args.output, replay_files(result))
     print(
         f"replay: {len(log.t_s)} samples through {label}: max {result.max_error_pct_fs:.3g} % FS, "
         f"RMS {result.rms_error_pct_fs:.3g} % FS ({result.runtime_s:.1f} s in ngspice)",

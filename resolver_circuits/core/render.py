@@ -11,12 +11,14 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from resolver_circuits.core.ir import (
     MAX_GAIN_SPREAD,
     BiasInput,
+    Cost,
     Node,
+    Output,
     Polarity,
     Rectified,
     Term,
@@ -24,17 +26,35 @@ from resolver_circuits.core.ir import (
 )
 from resolver_circuits.core.linalg import Scalar
 from resolver_circuits.core.numbers import format_decimal, format_scalar, to_json_number
+from resolver_circuits.core.structure import Structure
 from resolver_circuits.jsontext import json_text
 
-if TYPE_CHECKING:
-    from resolver_circuits.core.resolver import Resolver
+
+class Derived(Protocol):
+    """What rendering reads of a derived resolver (``core.resolver.Resolver`` is one)."""
+
+    @property
+    def structure(self) -> Structure: ...
+
+    @property
+    def nodes(self) -> tuple[Node, ...]: ...
+
+    @property
+    def outputs(self) -> tuple[Output, ...]: ...
+
+    @property
+    def cost(self) -> Cost: ...
+
+    @property
+    def tree_text(self) -> str: ...
+
 
 # Canonical atoms: ("t", joint) for tau_j/r_j, ("abs", node) for |x_node|.
 Atom = tuple[str, int]
 Canonical = dict[Atom, Scalar]
 
 
-def canonical_arguments(resolver: Resolver) -> list[Canonical]:
+def canonical_arguments(resolver: Derived) -> list[Canonical]:
     """Each node argument as ``sum a_j t_j + sum g_k |x_k|`` (unique for a given function)."""
     forms: list[Canonical] = []
     for node in resolver.nodes:
@@ -153,7 +173,7 @@ def _same(a: Scalar, b: Scalar) -> bool:
 
 
 def _argument_items(
-    node: Node, resolver: Resolver, style: Style, names: list[str]
+    node: Node, resolver: Derived, style: Style, names: list[str]
 ) -> list[tuple[Scalar, str]]:
     """The node's argument as the circuit computes it, with O+/O- pairs folded into |x| or x."""
     joints = resolver.structure.joints
@@ -182,17 +202,17 @@ def _argument_items(
     return sorted(torques, key=lambda i: i[0] < 0) + sorted(items, key=lambda i: i[0] < 0)
 
 
-def decimal_style(resolver: Resolver) -> bool:
+def decimal_style(resolver: Derived) -> bool:
     """Whether the resolver's coefficients print as decimals (a real-valued structure)."""
     return not resolver.structure.paper_style
 
 
-def _unit_radii(resolver: Resolver) -> bool:
+def _unit_radii(resolver: Derived) -> bool:
     """All radii 1 (the matrix holds moment arms in metres): t_j is tau_j itself."""
     return all(r == 1.0 for r in resolver.structure.radii)
 
 
-def _node_names(resolver: Resolver, style: Style, inline: bool) -> list[str]:
+def _node_names(resolver: Derived, style: Style, inline: bool) -> list[str]:
     """Each node's argument as it appears inside O+/O-/|.|: a name, or the expression itself."""
     names: list[str] = []
     for node in resolver.nodes:
@@ -203,7 +223,7 @@ def _node_names(resolver: Resolver, style: Style, inline: bool) -> list[str]:
 
 
 def _output_items(
-    resolver: Resolver, terms: tuple[Term, ...], style: Style, names: list[str]
+    resolver: Derived, terms: tuple[Term, ...], style: Style, names: list[str]
 ) -> list[tuple[Scalar, str]]:
     items = []
     for term in terms:
@@ -217,7 +237,7 @@ def _output_items(
 
 
 def equation_lines(
-    resolver: Resolver, style: Style, inline: bool
+    resolver: Derived, style: Style, inline: bool
 ) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
     """(name, expression) pairs for node arguments (empty when inline) and tendon forces."""
     names = _node_names(resolver, style, inline)
@@ -244,9 +264,9 @@ def equation_lines(
     return nodes, outputs
 
 
-def render(resolver: Resolver, fmt: str, inline: bool = False) -> str:
+def render(resolver: Derived, fmt: str, inline: bool = False) -> str:
     """Render in ``text``, ``markdown``, ``latex`` or ``json``."""
-    renderers: dict[str, Callable[[Resolver, bool], str]] = {
+    renderers: dict[str, Callable[[Derived, bool], str]] = {
         "text": _text,
         "markdown": _markdown,
         "latex": _latex,
@@ -257,13 +277,13 @@ def render(resolver: Resolver, fmt: str, inline: bool = False) -> str:
     return renderers[fmt](resolver, inline)
 
 
-def _header(resolver: Resolver) -> str:
+def _header(resolver: Derived) -> str:
     s = resolver.structure
     joints = "joint" if s.n_joints == 1 else "joints"
     return f"{s.name}: {s.n_joints} {joints}, {s.n_tendons} tendons, tree {resolver.tree_text}"
 
 
-def _text(resolver: Resolver, inline: bool) -> str:
+def _text(resolver: Derived, inline: bool) -> str:
     nodes, outputs = equation_lines(resolver, TEXT, inline)
     lines = [_header(resolver)]
     lines += [f"  {name} = {expr}" for name, expr in nodes]
@@ -271,7 +291,7 @@ def _text(resolver: Resolver, inline: bool) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _markdown(resolver: Resolver, inline: bool) -> str:
+def _markdown(resolver: Derived, inline: bool) -> str:
     nodes, outputs = equation_lines(resolver, LATEX, inline)
     s, c = resolver.structure, resolver.cost
     lines = [
@@ -292,14 +312,14 @@ def _markdown(resolver: Resolver, inline: bool) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _latex(resolver: Resolver, inline: bool) -> str:
+def _latex(resolver: Derived, inline: bool) -> str:
     nodes, outputs = equation_lines(resolver, LATEX, inline)
     rows = [f"{name} &= {expr}" for name, expr in nodes]
     rows += [f"f_{{{name}}} &= {expr}" for name, expr in outputs]
     return "\\begin{align}\n" + " \\\\\n".join(rows) + "\n\\end{align}\n"
 
 
-def _term_json(term: Term, resolver: Resolver) -> dict[str, Any]:
+def _term_json(term: Term, resolver: Derived) -> dict[str, Any]:
     signal = term.signal
     if isinstance(signal, TorqueInput):
         source: dict[str, Any] = {"torque": resolver.structure.joints[signal.joint]}
@@ -310,7 +330,7 @@ def _term_json(term: Term, resolver: Resolver) -> dict[str, Any]:
     return {"coefficient": to_json_number(term.coefficient, decimal_style(resolver)), **source}
 
 
-def to_json(resolver: Resolver) -> str:
+def to_json(resolver: Derived) -> str:
     """The tree, node equations and outputs as deterministic JSON."""
     s = resolver.structure
     nodes = []

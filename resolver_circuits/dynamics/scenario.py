@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from resolver_circuits.core.input_ranges import DURATION_S, RATE_HZ, T_START_S, T_STOP_S
 from resolver_circuits.core.motors import Motors
 from resolver_circuits.dynamics.control import Gains, QuinticReference, Reference, StepReference
+from resolver_circuits.dynamics.importer import scenario_spec
 from resolver_circuits.errors import SpecError
 from resolver_circuits.spec import BUILTINS, Spec, builtin, load_spec, parse_motors
 from resolver_circuits.textfiles import read_text
@@ -150,8 +151,6 @@ def _spec(doc: dict[str, Any], base_dir: Path) -> Spec:
             raise SpecError(
                 "give either spec (a spec file or built-in) or tendons (import), not both"
             )
-        from resolver_circuits.dynamics.importer import scenario_spec
-
         return scenario_spec(doc, base_dir / str(doc.get("mjcf")))
     extra = sorted(set(IMPORT_OPTIONS) & set(doc))
     if extra:

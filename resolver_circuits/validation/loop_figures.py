@@ -3,18 +3,14 @@ out; no pyplot)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from resolver_circuits.dynamics.closed_loop import Trajectory
 from resolver_circuits.validation.circuit_loop import CircuitLoop
+from resolver_circuits.validation.replay import Replay
 from resolver_circuits.validation.transient import TransientCheck
-
-if TYPE_CHECKING:
-    from resolver_circuits.validation.replay import Replay
 
 ENVELOPE_BINS = 1500
 

@@ -13,29 +13,24 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from resolver_circuits.circuit.ideal.behavioral import NetlistBundle
-from resolver_circuits.circuit.interface import BIAS_PIN, FORCE_PREFIX, Interface, SignalPin
+from resolver_circuits.circuit.interface import BIAS_PIN, Interface, SignalPin
 from resolver_circuits.core.resolver import derive
 from resolver_circuits.errors import InputError
-from resolver_circuits.figures import svg_bytes
-from resolver_circuits.jsontext import json_text
 from resolver_circuits.spec import Spec
 from resolver_circuits.spice.segments import Segment, SegmentResult, run_segments
 from resolver_circuits.spice.session import NgspiceSession
 from resolver_circuits.validation.circuit_loop import check_pins
-from resolver_circuits.validation.loop_figures import plot_replay
 from resolver_circuits.validation.torque_log import TorqueLog
 
 FloatArray = NDArray[np.float64]
 SEGMENT_SAMPLES = 500
 WORKERS = 2
 WORST_MOMENTS = 5
-CSV_BLOCK = 5000
 
 
 @dataclass(frozen=True, slots=True)
@@ -110,68 +105,6 @@ class Replay:
                 )
             )
         return tuple(moments)
-
-    def _document(self) -> dict[str, Any]:
-        outputs = {
-            p.name: {
-                "full_scale_N": p.full_scale,
-                "max_error_pct_fs": float(np.max(np.abs(self.error_pct[:, i]))),
-                "rms_error_pct_fs": float(np.sqrt(np.mean(self.error_pct[:, i] ** 2))),
-            }
-            for i, p in enumerate(self.pins)
-        }
-        return {
-            "spec": self.spec_name,
-            "circuit": self.label,
-            "log": self.log.source,
-            "columns": list(self.log.columns),
-            "samples": len(self.log.t_s),
-            "t_start_s": float(self.log.t_s[0]),
-            "t_stop_s": float(self.log.t_s[-1]),
-            "max_error_pct_fs": self.max_error_pct_fs,
-            "rms_error_pct_fs": self.rms_error_pct_fs,
-            "outputs": outputs,
-            "worst": [_moment_document(m) for m in self.worst()],
-            "segments": self.segments,
-            "spice_points": self.spice_points,
-            "runtime_s": round(self.runtime_s, 3),
-        }
-
-    def replay_json(self) -> str:
-        """``replay.json``: sorted keys; ``runtime_s`` is the only field that changes."""
-        return json_text(self._document())
-
-    def replay_csv(self) -> str:
-        """``replay.csv``: time, circuit and digital forces (N) and the error (% FS) per tendon."""
-        tendons = [p.name.removeprefix(FORCE_PREFIX) for p in self.pins]
-        header = ["t_s"]
-        header += [f"circuit_n_{t}" for t in tendons] + [f"digital_n_{t}" for t in tendons]
-        header += [f"error_pct_fs_{t}" for t in tendons]
-        table = np.column_stack([self.log.t_s, self.circuit_n, self.digital_n, self.error_pct])
-        pieces = [",".join(header) + "\n"]
-        for start in range(0, len(table), CSV_BLOCK):  # blocks keep the peak memory small
-            block = table[start : start + CSV_BLOCK].tolist()
-            pieces.append("".join(",".join(f"{v:.10g}" for v in row) + "\n" for row in block))
-        return "".join(pieces)
-
-    def files(self) -> dict[str, str | bytes]:
-        """``replay.json``, ``replay.csv`` and ``replay.svg``."""
-        return {
-            "replay.json": self.replay_json(),
-            "replay.csv": self.replay_csv(),
-            "replay.svg": svg_bytes(plot_replay(self)),
-        }
-
-
-def _moment_document(moment: Moment) -> dict[str, float | str]:
-    """A worst moment as a JSON object."""
-    return {
-        "t_s": moment.t_s,
-        "pin": moment.pin,
-        "error_pct_fs": moment.error_pct_fs,
-        "circuit_N": moment.circuit_N,
-        "digital_N": moment.digital_N,
-    }
 
 
 def check_full_scale(log: TorqueLog, interface: Interface) -> None:

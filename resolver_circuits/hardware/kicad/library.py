@@ -27,6 +27,20 @@ from resolver_circuits.hardware.kicad.sexp import (
     parse,
     text_of,
 )
+from resolver_circuits.parts.board_parts import BOARD_PARTS
+from resolver_circuits.parts.connectors import (
+    MAX_BOX_PAIRS,
+    MAX_HEADER_PINS,
+    MIN_BOX_PAIRS,
+    POWER_TERMINAL,
+    REVERSE_POLARITY,
+    TEST_POINT,
+    box_header,
+    pin_header,
+)
+from resolver_circuits.parts.diodes import DIODES
+from resolver_circuits.parts.opamps import OPAMPS
+from resolver_circuits.parts.passives import CAPACITORS, RESISTOR_SYMBOL
 
 VENDORED = "kicad_symbols.sexp"
 POWER_SYMBOLS = ("power:GND", "power:VCC", "power:VEE", "power:PWR_FLAG")
@@ -178,21 +192,6 @@ def library_symbol(lib_id: str) -> LibSymbol:
 
 def catalogue_symbols() -> tuple[str, ...]:
     """Every symbol the parts catalogue names, and the power symbols, sorted."""
-    from resolver_circuits.parts.board_parts import BOARD_PARTS
-    from resolver_circuits.parts.connectors import (
-        MAX_BOX_PAIRS,
-        MAX_HEADER_PINS,
-        MIN_BOX_PAIRS,
-        POWER_TERMINAL,
-        REVERSE_POLARITY,
-        TEST_POINT,
-        box_header,
-        pin_header,
-    )
-    from resolver_circuits.parts.diodes import DIODES
-    from resolver_circuits.parts.opamps import OPAMPS
-    from resolver_circuits.parts.passives import CAPACITORS, RESISTOR_SYMBOL
-
     names = {RESISTOR_SYMBOL, *POWER_SYMBOLS}
     names |= {s for f in OPAMPS.values() for s in (f.quad_symbol, f.dual_symbol)}
     names |= {d.symbol for d in DIODES.values()} | {c.symbol for c in CAPACITORS.values()}

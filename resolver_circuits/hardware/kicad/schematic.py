@@ -14,7 +14,15 @@ import itertools
 from collections import Counter
 
 from resolver_circuits.hardware.assembly import Board
-from resolver_circuits.hardware.kicad.grid import GRID_MM, GridPoint, Label, Note, Placed, Wire
+from resolver_circuits.hardware.kicad.grid import (
+    GRID_MM,
+    GridPoint,
+    Label,
+    Note,
+    Placed,
+    Wire,
+    pin_point,
+)
 from resolver_circuits.hardware.kicad.library import library_symbol
 from resolver_circuits.hardware.kicad.names import item_uuid, symbol_uuid
 from resolver_circuits.hardware.kicad.page import Page, layout_page
@@ -59,8 +67,6 @@ def split_wires(wires: list[Wire], points: set[GridPoint]) -> list[Wire]:
 
 
 def _pins(item: Placed) -> list[GridPoint]:
-    from resolver_circuits.hardware.kicad.grid import pin_point
-
     symbol = library_symbol(item.lib_id)
     return [pin_point(p, item.at, item.angle, item.mirror) for p in symbol.unit_pins(item.unit)]
 
