@@ -32,11 +32,10 @@ def test_wheel_installs_and_runs_outside_the_checkout(tmp_path: Path) -> None:
     _run([sys.executable, "-m", "pip", *pip_wheel], source)
     (wheel,) = wheels.glob("resolver_circuits-*.whl")
     venv = tmp_path / "venv"
-    _run([sys.executable, "-m", "venv", str(venv)], tmp_path)
+    _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], tmp_path)  # no ensurepip
     python = venv / "bin" / "python"
-    _run(
-        [str(python), "-m", "pip", "install", "-q", "--no-deps", "--no-index", str(wheel)], tmp_path
-    )
+    install = ["--python", str(python), "install", "-q", "--no-deps", "--no-index", str(wheel)]
+    _run([sys.executable, "-m", "pip", *install], tmp_path)
     # The dependencies come from this environment; the package itself only from the wheel.
     site = _run(
         [str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"], tmp_path
