@@ -8,7 +8,10 @@ Read top to bottom, this module is every step from a structure to a board's circ
 3. ``circuit.realisation.lower.lower``: the values (E-series, series pairs, T-networks), parts and
    packages.
 4. ``PART_PASSES`` (``Pass``es ``Circuit -> Circuit`` that change parts): input buffers, then
-   loads within the parts' guarantees.
+   an isolation resistor inside every tendon output's loop, loads within the parts'
+   guarantees, then the feedback capacitors (and isolation resistors) that give every stage 60 deg of phase
+   margin with its cable (``circuit.passes.compensation``; it may bring a junction down a decade
+   where its capacitors would cost too much at 1 kHz).
 5. ``INTERFACE_PASSES``: each input's source-impedance limit on the interface.
 
 Steps 3 and 4 repeat while E-series rounding alone exceeds the nominal budget
@@ -30,6 +33,8 @@ from resolver_circuits.circuit.ideal.nominal import NominalError, nominal_error,
 from resolver_circuits.circuit.model import Circuit
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.passes.buffers import add_input_buffers
+from resolver_circuits.circuit.passes.compensation import compensate
+from resolver_circuits.circuit.passes.isolation import isolate_outputs
 from resolver_circuits.circuit.passes.loads import OutputLoad, output_loads, relieve_loads
 from resolver_circuits.circuit.passes.source_impedance import source_limits
 from resolver_circuits.circuit.realisation.lower import Design, design, lower
@@ -93,7 +98,9 @@ def _with_source_limits(circuit: Circuit) -> Circuit:
 
 PART_PASSES = (
     Pass("input buffers", add_input_buffers, lambda c: c.options.input_buffers),
+    Pass("output isolation", isolate_outputs),
     Pass("loads", _relieve_loads),
+    Pass("compensation", compensate),
 )
 INTERFACE_PASSES = (Pass("source limits", _with_source_limits),)
 LOWERING_STEPS = ("design", "values")

@@ -51,6 +51,7 @@ def _circuit_document(result: Build) -> dict[str, Any]:
             ],
             "diodes": list(s.diodes),
             **({"series": list(s.series)} if s.series else {}),
+            **({"isolation": list(s.isolation)} if s.isolation else {}),
         }
         for s in c.stages
     ]

@@ -116,6 +116,9 @@ class Stage:
             ``feedback`` order, or none (``circuit.passes.compensation``).
         series: a buffer's input series resistor(s), from the pin it follows to its + input
             (they carry only the bias current; ``circuit.passes.buffers``).
+        isolation: a tendon output's isolation resistor(s), from the op-amp output (the
+            section's ``out``) to ``outputs[0]``, the pin; the feedback resistor reads the
+            pin, a compensation capacitor the op-amp output (``circuit.passes.isolation``).
     """
 
     name: str
@@ -133,6 +136,7 @@ class Stage:
     block: int | None = None
     capacitors: tuple[str, ...] = ()
     series: tuple[str, ...] = ()
+    isolation: tuple[str, ...] = ()
 
     @property
     def signal_outputs(self) -> tuple[str, ...]:

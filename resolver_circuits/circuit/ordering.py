@@ -21,7 +21,9 @@ def resistor_tolerances(circuit: Circuit) -> dict[str, float]:
     needed = {p.designator: ordering.tolerance_pct for p in circuit.parts_of(PartKind.RESISTOR)}
     loosest = max(f.tolerance_pct for f in RESISTORS.values())
     for stage in circuit.stages:
-        for designator in stage.series:  # a buffer's series resistor carries bias current only
+        # a buffer's series resistor carries bias current only; an output's isolation
+        # resistor is inside its loop: neither sets a gain
+        for designator in (*stage.series, *stage.isolation):
             needed[designator] = max(ordering.tolerance_pct, loosest)
         for group in (*stage.inputs, *stage.feedback):
             ohms = [circuit.part(d).ohm for d in group]

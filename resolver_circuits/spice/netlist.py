@@ -69,7 +69,7 @@ def write_netlist(
     lines.append(f".subckt {circuit.subckt} " + " ".join(pins))
     for stage in circuit.stages:
         lines.append(comment(f"{stage.section} stage {stage.name}: {stage.equation}"))
-        for group in (stage.series, *stage.inputs, *stage.feedback):
+        for group in (stage.series, *stage.inputs, *stage.feedback, stage.isolation):
             lines += [_element(circuit, d, board) for d in group]
         lines += [_element(circuit, d, board) for d in (*stage.capacitors, *stage.diodes)]
         lines += [_leakage(circuit, d, board) for d in stage.diodes if board is not None]

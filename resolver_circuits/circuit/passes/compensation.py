@@ -22,6 +22,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 from resolver_circuits.circuit.model import Circuit, Part, PartKind, Role, Stage
+from resolver_circuits.circuit.passes.delay_error import delay_error_pct_fs
+from resolver_circuits.circuit.passes.impedance import lowered_junctions
+from resolver_circuits.circuit.passes.isolation import (
+    ISOLATION_CHOICES_OHM,
+    isolation_ohm,
+    with_isolation,
+)
+from resolver_circuits.circuit.passes.loads import output_loads
 from resolver_circuits.circuit.passes.loop_model import stage_loops
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.capacitors import C0G_E12_F, capacitor_value
@@ -31,17 +39,22 @@ from resolver_circuits.parts.types import OpAmpFamily
 PHASE_MARGIN_GOAL_DEG = 60.0
 DESIGN_MARGIN_DEG = 61.0
 ERROR_FREQUENCY_HZ = 1e3
+MAX_LOWERINGS = 8
 
 
 @dataclass(frozen=True, slots=True)
 class StageDesign:
-    """One stage's designed loop (the nodal model's figures, worst conducting diode)."""
+    """One stage's designed loop (the nodal model's figures, worst conducting diode).
+
+    ``isolation_ohm`` is a tendon output's chosen isolation resistor (0: the stage has none).
+    """
 
     stage: str
     farad: float
     crossover_hz: float
     phase_margin_deg: float
     delay_s: float
+    isolation_ohm: float = 0.0
 
 
 def _margin(
@@ -55,23 +68,52 @@ def _margin(
     return worst.phase_margin_deg(), worst.crossover_hz()
 
 
+def _feedback_ohm(circuit: Circuit, stage: Stage) -> float:
+    return max((sum(circuit.part(d).ohm for d in g) for g in stage.feedback), default=0.0)
+
+
 def design_stage(
     circuit: Circuit, stage: Stage, family: OpAmpFamily, target_deg: float = DESIGN_MARGIN_DEG
 ) -> StageDesign:
-    """The smallest capacitor (0: none) that gives ``stage`` ``target_deg`` on the model.
+    """The smallest capacitor (0: none) that gives ``stage`` ``target_deg`` on the model; for
+    a tendon output, over the isolation resistors (``ISOLATION_CHOICES_OHM``) its part can
+    drive, the one that needs the smallest capacitor (the smallest resistor on a tie).
 
     Raises:
         CircuitError: no capacitor from 1 pF to 1 nF does; one line naming the stage.
     """
     best = (-math.inf, 0.0)
-    ohm = max((sum(circuit.part(d).ohm for d in g) for g in stage.feedback), default=0.0)
-    for farad in (0.0, *C0G_E12_F) if stage.feedback else (0.0,):
-        margin, crossover = _margin(circuit, stage, family, farad)
-        if math.isfinite(margin) and margin >= target_deg:
-            return StageDesign(stage.name, farad, crossover, margin, ohm * farad)
-        if math.isfinite(margin) and margin > best[0]:
-            best = (margin, farad)
+    ohm = _feedback_ohm(circuit, stage)
+    found: list[StageDesign] = []
+    for r_iso in _isolation_choices(circuit, stage):
+        trial = with_isolation(circuit, stage.name, r_iso) if r_iso else circuit
+        for farad in (0.0, *C0G_E12_F) if stage.feedback else (0.0,):
+            margin, crossover = _margin(trial, stage, family, farad)
+            if math.isfinite(margin) and margin >= target_deg:
+                found.append(StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso))
+                break
+            if math.isfinite(margin) and margin > best[0]:
+                best = (margin, farad)
+    if found:
+        return min(found, key=lambda d: (d.farad, d.isolation_ohm))
     raise _refusal(circuit, stage, family, target_deg, best)
+
+
+def _isolation_choices(circuit: Circuit, stage: Stage) -> tuple[float, ...]:
+    """The isolation resistors a stage may take: those that keep its output within its part's
+    guarantee (the smallest always, so the loads pass's verdict stands); (0,) without one."""
+    if not stage.isolation:
+        return (0.0,)
+    external = circuit.options.load_ohm
+    fits = [
+        r
+        for r in ISOLATION_CHOICES_OHM[1:]
+        if next(
+            x for x in output_loads(with_isolation(circuit, stage.name, r), external)
+            if x.stage == stage.name
+        ).ok
+    ]
+    return (ISOLATION_CHOICES_OHM[0], *fits)
 
 
 def _refusal(
@@ -88,16 +130,18 @@ def _refusal(
             f"margin (goal {PHASE_MARGIN_GOAL_DEG:g}) and no feedback resistor to compensate; "
             "choose an op-amp with more unity-gain phase margin or leave out the input buffers"
         )
-    ohm = max(sum(circuit.part(d).ohm for d in g) for g in stage.feedback)
-    cable = set(stage.outputs) & set(circuit.interface.output_names)
-    isolation = "an isolation resistor inside its loop before the cable, " if cable else ""
+    ohm = _feedback_ohm(circuit, stage)
+    isolated = (
+        f"with {ISOLATION_CHOICES_OHM[-1]:g} Ohm of isolation, " if stage.isolation else ""
+    )
     return CircuitError(
         f"stage {stage.name}: no C0G feedback capacitor from 1 pF to 1 nF gives "
         f"{target_deg:.3g} deg of phase margin on the design model (goal "
         f"{PHASE_MARGIN_GOAL_DEG:g} plus design margin) with {family.key}: best "
-        f"{best[0]:.1f} deg with {capacitor_value(best[1]) if best[1] else 'none'}; what would "
-        f"help: {isolation}a lower impedance level (feedback {ohm / 1e3:.3g} kOhm), or an "
-        "op-amp with more unity-gain phase margin or a lower output impedance"
+        f"{best[0]:.1f} deg {isolated}with "
+        f"{capacitor_value(best[1]) if best[1] else 'no capacitor'}; what would help: a lower "
+        f"noise gain or impedance level (feedback {ohm / 1e3:.3g} kOhm), or an op-amp with more "
+        "unity-gain phase margin (--opamp)"
     )
 
 
@@ -111,27 +155,16 @@ def loop_designs(circuit: Circuit) -> tuple[StageDesign, ...]:
     for stage in circuit.stages:
         farad = circuit.part(stage.capacitors[0]).farad if stage.capacitors else 0.0
         margin, crossover = _margin(circuit, stage, family, farad)
-        ohm = max((sum(circuit.part(d).ohm for d in g) for g in stage.feedback), default=0.0)
-        found.append(StageDesign(stage.name, farad, crossover, margin, ohm * farad))
+        ohm, r_iso = _feedback_ohm(circuit, stage), isolation_ohm(circuit, stage)
+        found.append(StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso))
     return tuple(found)
 
 
 def added_error_pct_fs(circuit: Circuit, designs: dict[str, StageDesign]) -> dict[str, float]:
     """Per tendon output, the bound of the error the capacitors add at
-    ``ERROR_FREQUENCY_HZ`` once the common delay is aligned (see the module)."""
-    spans: dict[str, tuple[float, float]] = {p: (0.0, 0.0) for p in circuit.interface.input_names}
-    for stage in circuit.stages:
-        reached = [spans[n] for n in stage.sources if n in spans] or [(0.0, 0.0)]
-        tau = designs[stage.name].delay_s if stage.name in designs else 0.0
-        low, high = min(r[0] for r in reached) + tau, max(r[1] for r in reached) + tau
-        for net in stage.signal_outputs:
-            spans[net] = (low, high)
-    omega = 2.0 * math.pi * ERROR_FREQUENCY_HZ
-    return {
-        pin.name: 100.0 * omega * (spans[pin.name][1] - spans[pin.name][0])
-        for pin in circuit.interface.force_pins
-        if pin.name in spans
-    }
+    ``ERROR_FREQUENCY_HZ`` once the common delay is aligned (``circuit.passes.delay_error``)."""
+    farads = {name: d.farad for name, d in designs.items()}
+    return delay_error_pct_fs(circuit, farads, ERROR_FREQUENCY_HZ)
 
 
 def compensate(
@@ -157,25 +190,70 @@ def compensate(
     family = opamp(circuit.options.opamp)
     if family.ac is None:
         return circuit
+    circuit = without_compensation(circuit)
     targets = targets_deg or {}
-    designs = {
+    budget = circuit.options.error_goal_pct_fs if budget_pct_fs is None else budget_pct_fs
+    designs = _designs(circuit, family, targets)
+    for _ in range(MAX_LOWERINGS):
+        cost = _worst_error(circuit, designs)
+        if cost[1] <= budget:
+            return _with_capacitors(circuit, designs)
+        slowest = sorted(designs.values(), key=lambda d: -d.delay_s)
+        names = [d.stage for d in slowest if d.delay_s > 0]
+        better = []
+        for trial in lowered_junctions(circuit, names):
+            trial_designs = _designs(trial, family, targets)
+            trial_cost = _worst_error(trial, trial_designs)[1]
+            if trial_cost < cost[1]:
+                better.append((trial_cost, trial, trial_designs))
+                break
+        if not better:
+            break
+        _, circuit, designs = better[0]
+    worst, error = _worst_error(circuit, designs)
+    if error <= budget:
+        return _with_capacitors(circuit, designs)
+    slowest_stage = max(designs.values(), key=lambda d: d.delay_s)
+    raise CircuitError(
+        f"the feedback capacitors add {error:.3g}% FS at {ERROR_FREQUENCY_HZ:g} Hz on "
+        f"{worst} (budget {budget:g}% FS; {slowest_stage.stage} alone delays "
+        f"{slowest_stage.delay_s * 1e9:.0f} ns, and no junction can come down a decade); "
+        "choose a faster op-amp (--opamp) or a wider error goal"
+    )
+
+
+def _designs(
+    circuit: Circuit, family: OpAmpFamily, targets: Mapping[str, float]
+) -> dict[str, StageDesign]:
+    return {
         s.name: design_stage(circuit, s, family, targets.get(s.name, DESIGN_MARGIN_DEG))
         for s in circuit.stages
     }
-    budget = circuit.options.error_goal_pct_fs if budget_pct_fs is None else budget_pct_fs
+
+
+def _worst_error(circuit: Circuit, designs: dict[str, StageDesign]) -> tuple[str, float]:
+    """(the output, its added error at ``ERROR_FREQUENCY_HZ``) of the worst output."""
     errors = added_error_pct_fs(circuit, designs)
-    worst = max(errors, key=lambda k: errors[k], default=None)
-    if worst is not None and errors[worst] > budget:
-        slowest = max(designs.values(), key=lambda d: d.delay_s)
-        raise CircuitError(
-            f"the feedback capacitors add {errors[worst]:.3g}% FS at {ERROR_FREQUENCY_HZ:g} Hz "
-            f"on {worst} (budget {budget:g}% FS; {slowest.stage} alone delays "
-            f"{slowest.delay_s * 1e9:.0f} ns); lower the impedance levels or choose a faster op-amp"
-        )
-    return _with_capacitors(circuit, designs)
+    worst = max(errors, key=lambda k: errors[k], default="")
+    return worst, errors.get(worst, 0.0)
+
+
+def without_compensation(circuit: Circuit) -> Circuit:
+    """The circuit without its feedback capacitors (a pass run again designs them anew)."""
+    dropped = {d for s in circuit.stages for d in s.capacitors}
+    if not dropped:
+        return circuit
+    return replace(
+        circuit,
+        parts=tuple(p for p in circuit.parts if p.designator not in dropped),
+        stages=tuple(replace(s, capacitors=()) for s in circuit.stages),
+    )
 
 
 def _with_capacitors(circuit: Circuit, designs: dict[str, StageDesign]) -> Circuit:
+    for design in designs.values():
+        if design.isolation_ohm > 0:
+            circuit = with_isolation(circuit, design.stage, design.isolation_ohm)
     count = len(circuit.parts_of(PartKind.CAPACITOR))
     parts, stages = list(circuit.parts), []
     for stage in circuit.stages:
@@ -184,6 +262,8 @@ def _with_capacitors(circuit: Circuit, designs: dict[str, StageDesign]) -> Circu
             stages.append(stage)
             continue
         ends = stage.outputs[1:] if stage.role is Role.NODE else stage.outputs[:1]
+        if stage.isolation:  # from the op-amp's own output, in front of R_iso
+            ends = (circuit.section(stage.section).out,)
         names = []
         for end in ends[: len(stage.feedback)]:
             count += 1

@@ -6,7 +6,8 @@ resistors of every stage it feeds (all end at virtual grounds; a T-network loads
 ``R1 + R2 || R3``), plus the external load on a
 tendon output. ``output_loads`` reports per op-amp output the heaviest net's load, its peak
 current at the stage's swing bound, the output swing it needs (branch plus a diode drop for a
-rectifier) and what the part guarantees at that load (``OpAmpFamily.guaranteed_headroom_v``,
+rectifier; plus the isolation resistor's drop for a tendon output, ``circuit.passes.isolation``)
+and what the part guarantees at that load (``OpAmpFamily.guaranteed_headroom_v``,
 ``OpAmpFamily.guaranteed_current_a``). ``relieve_loads`` multiplies every resistor of the
 junctions that load a failing net by ten (a decade keeps every value in its E-series and every
 ratio, so the design's gains are unchanged) until every output is within its guarantee.
@@ -82,14 +83,15 @@ def _load_of(circuit: Circuit, stage: Stage, external_ohm: float) -> OutputLoad:
         load, loaders = _net_load(circuit, net, external_ohm)
         duties.append((swing / load, load, net, loaders))
     current, load, net, loaders = max(duties)
-    headroom = family.guaranteed_headroom_v(load)
+    isolation = sum(circuit.part(d).ohm for d in stage.isolation)
+    headroom = family.guaranteed_headroom_v(load + isolation)
     return OutputLoad(
         stage=stage.name,
         section=stage.section,
         net=net,
         load_ohm=load,
         peak_current_a=current,
-        required_swing_v=stage.swing_v[0],
+        required_swing_v=stage.swing_v[0] + current * isolation,
         guaranteed_swing_v=0.0 if headroom is None else circuit.supply_v - headroom,
         current_limit_a=family.guaranteed_current_a(circuit.supply_v),
         loaders=loaders,

@@ -6,7 +6,8 @@ the voltage its junction returns when the op-amp's internal source is 1 V: the j
 carries the input capacitance and every input resistance (its source end at AC ground: every
 source is a low-impedance op-amp output or a driven pin); each net the stage drives carries
 the inputs it feeds (their far ends at virtual grounds), and a tendon output carries the
-external load and ``CABLE_F``. A rectifier is solved with each diode conducting in turn: the
+external load and ``CABLE_F`` (behind its isolation resistor, when it has one: the feedback
+resistor reads the pin, the capacitor the op-amp output). A rectifier is solved with each diode conducting in turn: the
 conducting diode a short (its dynamic resistance is neglected), the other its junction
 capacitance. This is what ``circuit.passes.compensation`` designs with; ``validation.stability``
 measures the same loops in ngspice.
@@ -23,6 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from resolver_circuits.circuit.model import GROUND, Circuit, Part, Role, Stage
+from resolver_circuits.circuit.passes.isolation import isolation_ohm
 from resolver_circuits.parts.diodes import D1N4148
 from resolver_circuits.parts.types import AcFigures, OpAmpFamily
 
@@ -133,8 +135,11 @@ class _Network:
 
     junction: Admittance
     feedback: tuple[Admittance, ...]
+    """Each feedback resistor's admittance, with its capacitor's (``capacitors``) added."""
     loads: tuple[Admittance, ...]
     """Of the op-amp output (a summer's output net), then a rectifier's two branches."""
+    capacitors: tuple[Admittance, ...]
+    """Each feedback capacitor's admittance alone."""
 
 
 def _network(
@@ -145,14 +150,16 @@ def _network(
         1.0 / (_from_junction_ohm(tuple(circuit.part(d) for d in g)) + _source_ohm(circuit, net, g))
         for net, g in zip(stage.sources, stage.inputs, strict=True)
     )
+    capacitors = tuple(w * c for c in feedback_f)
     feedback = tuple(
-        1.0 / sum(circuit.part(d).ohm for d in group) + w * c
-        for group, c in zip(stage.feedback, feedback_f, strict=True)
+        1.0 / sum(circuit.part(d).ohm for d in group) + y_c
+        for group, y_c in zip(stage.feedback, capacitors, strict=True)
     )
     nets = stage.outputs if stage.role is Role.NODE else stage.outputs[:1]
     pins = circuit.interface.output_names
     loads = tuple(_net_load_s(circuit, n) + w * (CABLE_F if n in pins else 0.0) for n in nets)
-    return _Network(g_junction + w * (ac.input_cm_f + ac.input_diff_f), feedback, loads)
+    junction = g_junction + w * (ac.input_cm_f + ac.input_diff_f)
+    return _Network(junction, feedback, loads, capacitors)
 
 
 def stage_loops(
@@ -167,6 +174,8 @@ def stage_loops(
     if stage.role is Role.BUFFER:  # a follower: its junction is its output
         follows = _series_input(circuit, stage, ac, f)
         return (LoopResponse(f, a * follows * _solve(ac.output_ohm, [[loads[0] + junction]])),)
+    if stage.isolation:
+        return (LoopResponse(f, a * _solve(ac.output_ohm, _isolated_rows(circuit, stage, net))),)
     if stage.role is not Role.NODE:
         rows = [[loads[0] + fb[0], -fb[0]], [-fb[0], junction + fb[0]]]
         return (LoopResponse(f, a * _solve(ac.output_ohm, rows)),)
@@ -181,6 +190,19 @@ def stage_loops(
         ]
         found.append(LoopResponse(f, a * _solve(ac.output_ohm, rows)))
     return tuple(found)
+
+
+def _isolated_rows(circuit: Circuit, stage: Stage, net: _Network) -> list[list[Admittance]]:
+    """A summer behind its isolation resistor (``Stage.isolation``): nodes op-amp output, pin,
+    junction; the feedback resistor reads the pin, its capacitor the op-amp output."""
+    g_iso = np.full(len(FREQUENCIES_HZ), 1.0 / isolation_ohm(circuit, stage), dtype=np.complex128)
+    y_c = net.capacitors[0] if net.capacitors else np.zeros_like(g_iso)
+    y_r = net.feedback[0] - y_c
+    return [
+        [g_iso + y_c, -g_iso, -y_c],
+        [-g_iso, net.loads[0] + g_iso + y_r, -y_r],
+        [-y_c, -y_r, net.junction + y_r + y_c],
+    ]
 
 
 def _series_input(
