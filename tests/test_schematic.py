@@ -185,7 +185,7 @@ def test_sections_and_labels_named() -> None:
 def test_output_is_deterministic() -> None:
     circuit = _circuit()
     first, second = schematic_images(circuit), schematic_images(_circuit())
-    assert len(first) == len(layout_schematic(circuit).sheets) == 4
+    assert len(first) == len(layout_schematic(circuit).sheets) == 5
     assert first == second
     assert all(b"<svg" in sheet for sheet in first)
     assert all(b'height="297mm"' in s[:400] and b'width="420mm"' in s[:400] for s in first)

@@ -33,7 +33,7 @@ from resolver_circuits.circuit.ideal.nominal import NominalError, nominal_error,
 from resolver_circuits.circuit.model import Circuit
 from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.circuit.passes.buffers import add_input_buffers
-from resolver_circuits.circuit.passes.compensation import compensate
+from resolver_circuits.circuit.passes.compensation import compensate_in_chain
 from resolver_circuits.circuit.passes.isolation import isolate_outputs
 from resolver_circuits.circuit.passes.loads import OutputLoad, output_loads, relieve_loads
 from resolver_circuits.circuit.passes.source_impedance import source_limits
@@ -100,7 +100,7 @@ PART_PASSES = (
     Pass("input buffers", add_input_buffers, lambda c: c.options.input_buffers),
     Pass("output isolation", isolate_outputs),
     Pass("loads", _relieve_loads),
-    Pass("compensation", compensate),
+    Pass("compensation", compensate_in_chain),
 )
 INTERFACE_PASSES = (Pass("source limits", _with_source_limits),)
 LOWERING_STEPS = ("design", "values")

@@ -10,7 +10,11 @@ from typing import Any
 from resolver_circuits.circuit.budget import NOMINAL_SHARE, drop_limit_pct_fs, nominal_budget_pct_fs
 from resolver_circuits.circuit.compile import TOLERANCE_DRAWS, Build
 from resolver_circuits.circuit.model import Circuit, is_t_network
-from resolver_circuits.circuit.passes.compensation import loop_designs
+from resolver_circuits.circuit.passes.compensation import (
+    ERROR_FREQUENCY_HZ,
+    added_error_pct_fs,
+    loop_designs,
+)
 from resolver_circuits.circuit.realisation.techniques import min_tension_bound_n
 from resolver_circuits.jsontext import json_text
 from resolver_circuits.parts.capacitors import capacitor_value
@@ -112,6 +116,7 @@ def _circuit_document(result: Build) -> dict[str, Any]:
         "stages": stages,
         "loads": _loads_document(result),
         "stability": _stability_document(c),
+        "compensation_error": _compensation_error_document(c),
     }
 
 
@@ -125,10 +130,25 @@ def _stability_document(circuit: Circuit) -> list[dict[str, Any]]:
                 _round(d.phase_margin_deg) if math.isfinite(d.phase_margin_deg) else None
             ),
             "capacitor": capacitor_value(d.farad) if d.farad > 0 else None,
+            "isolation_ohm": d.isolation_ohm if d.isolation_ohm > 0 else None,
             "method": "nodal model, 200 pF on every tendon output",
         }
         for d in loop_designs(circuit)
     ]
+
+
+def _compensation_error_document(circuit: Circuit) -> dict[str, Any]:
+    """The 1 kHz error bound of the feedback capacitors per output, against the goal."""
+    designs = {d.stage: d for d in loop_designs(circuit)}
+    errors = added_error_pct_fs(circuit, designs) if designs else {}
+    return {
+        "frequency_hz": ERROR_FREQUENCY_HZ,
+        "goal_pct_fs": circuit.options.error_goal_pct_fs,
+        "bound_pct_fs": {k: _round(v) for k, v in sorted(errors.items())},
+        "within_goal": all(v <= circuit.options.error_goal_pct_fs for v in errors.values()),
+        "method": "delay mismatch of the capacitors, slope-bounded stage by stage "
+        "(circuit.passes.delay_error)",
+    }
 
 
 def _loads_document(result: Build) -> dict[str, Any]:

@@ -22,9 +22,9 @@ from resolver_circuits.circuit.ideal.nominal import evaluate_circuit
 from resolver_circuits.circuit.interface import BIAS_PIN
 from resolver_circuits.circuit.model import Circuit, Role
 from resolver_circuits.circuit.passes.compensation import (
-    DESIGN_MARGIN_DEG,
     PHASE_MARGIN_GOAL_DEG,
     compensate,
+    stage_target_deg,
 )
 from resolver_circuits.circuit.passes.loop_model import CABLE_F
 from resolver_circuits.errors import CircuitError
@@ -181,7 +181,8 @@ def compensated(
         if not short:
             return built, measured
         for w in short:
-            base = targets.get(w.stage, DESIGN_MARGIN_DEG)
+            stage = next(s for s in circuit.stages if s.name == w.stage)
+            base = targets.get(w.stage, stage_target_deg(stage))
             targets[w.stage] = base + PHASE_MARGIN_GOAL_DEG - w.phase_margin_deg + 1.0
     worst = min(measured.worst(), key=lambda w: w.phase_margin_deg)
     raise CircuitError(

@@ -2,17 +2,18 @@
 
 Each stage's loop is designed on the nodal model of ``circuit.passes.loop_model`` (the AC
 macro-model, input capacitance, loads, ``CABLE_F`` on tendon outputs; a rectifier with each
-diode conducting in turn). A stage whose margin is below ``DESIGN_MARGIN_DEG`` (the 60 deg
-goal plus 1 deg for the model's optimism measured on the summers) gets the smallest E12 C0G
+diode conducting in turn). A stage whose margin is below its target (``DESIGN_MARGIN_DEG``,
+``RECTIFIER_MARGIN_DEG``: the 60 deg goal plus the model's optimism measured in ngspice) gets the smallest E12 C0G
 capacitor (``parts.capacitors``) across each of its feedback groups that reaches it: the
 capacitor's zero cancels the pole of the feedback resistance against the junction's
-capacitance. ``validation.stability`` measures the result in ngspice.
+capacitance. A tendon output (``Stage.isolation``) chooses its isolation resistor with its
+capacitor (``circuit.passes.isolation``): the capacitor then reads the op-amp's own output.
+``validation.stability`` measures the result in ngspice.
 
 What the capacitors cost at ``ERROR_FREQUENCY_HZ``: each stage delays its signal by about
-``R_f C_f``. A common delay of every path to an output is a pure delay, which a motor driver
-does not see as error; the mismatch is. The bound is ``2 pi f (tau_max - tau_min)`` of full
-scale per output, with ``tau`` summed along every path from an input pin, and it must stay
-within ``budget_pct_fs``.
+``R_f C_f``; the mismatch of those delays, bounded by ``circuit.passes.delay_error``, is
+aimed at the error goal, with junctions brought a decade lower
+(``circuit.passes.impedance``) where that helps.
 """
 
 from __future__ import annotations
@@ -37,7 +38,13 @@ from resolver_circuits.parts.opamps import opamp
 from resolver_circuits.parts.types import OpAmpFamily
 
 PHASE_MARGIN_GOAL_DEG = 60.0
-DESIGN_MARGIN_DEG = 61.0
+DESIGN_MARGIN_DEG = 62.0
+"""The design model's target for a summer or inverter: the goal plus 2 deg, the most the
+model was found optimistic on them (``benchmarks/bench_stability.py``)."""
+RECTIFIER_MARGIN_DEG = 69.0
+"""The target for a precision rectifier: ngspice measured them up to 7.4 deg below the
+nodal model (fully-coupled X2 with OPA4192: 63.2 on the model, 55.8 measured; the conducting
+diode's series and dynamic resistance matter there, and the model takes it as a short)."""
 ERROR_FREQUENCY_HZ = 1e3
 MAX_LOWERINGS = 8
 
@@ -73,29 +80,39 @@ def _feedback_ohm(circuit: Circuit, stage: Stage) -> float:
 
 
 def design_stage(
-    circuit: Circuit, stage: Stage, family: OpAmpFamily, target_deg: float = DESIGN_MARGIN_DEG
+    circuit: Circuit,
+    stage: Stage,
+    family: OpAmpFamily,
+    target_deg: float = DESIGN_MARGIN_DEG,
+    strict: bool = True,
 ) -> StageDesign:
     """The smallest capacitor (0: none) that gives ``stage`` ``target_deg`` on the model; for
-    a tendon output, over the isolation resistors (``ISOLATION_CHOICES_OHM``) its part can
-    drive, the one that needs the smallest capacitor (the smallest resistor on a tie).
+    a tendon output, with the smallest isolation resistor (``ISOLATION_CHOICES_OHM``, those
+    its part can drive) that allows it: a larger one than needed leaves the cable's pole-zero
+    pair inside the closed loop's band, and the step rings (measured: 31% overshoot on one-dof
+    with OPA4192 and 499 Ohm, 1% with 100 Ohm). A follower has no feedback to compensate: its own margin is reported, never refused.
 
     Raises:
-        CircuitError: no capacitor from 1 pF to 1 nF does; one line naming the stage.
+        CircuitError: with ``strict``, no capacitor from 1 pF to 1 nF does; one line naming
+            the stage (without ``strict``, the design with the best margin is returned).
     """
-    best = (-math.inf, 0.0)
     ohm = _feedback_ohm(circuit, stage)
     found: list[StageDesign] = []
+    best: StageDesign | None = None
     for r_iso in _isolation_choices(circuit, stage):
         trial = with_isolation(circuit, stage.name, r_iso) if r_iso else circuit
         for farad in (0.0, *C0G_E12_F) if stage.feedback else (0.0,):
             margin, crossover = _margin(trial, stage, family, farad)
+            design = StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso)
             if math.isfinite(margin) and margin >= target_deg:
-                found.append(StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso))
+                found.append(design)
                 break
-            if math.isfinite(margin) and margin > best[0]:
-                best = (margin, farad)
+            if math.isfinite(margin) and (best is None or margin > best.phase_margin_deg):
+                best = design
     if found:
-        return min(found, key=lambda d: (d.farad, d.isolation_ohm))
+        return found[0]
+    if best is not None and (not strict or not stage.feedback):
+        return best
     raise _refusal(circuit, stage, family, target_deg, best)
 
 
@@ -121,25 +138,18 @@ def _refusal(
     stage: Stage,
     family: OpAmpFamily,
     target_deg: float,
-    best: tuple[float, float],
+    best: StageDesign | None,
 ) -> CircuitError:
     """The one line for a stage that no capacitor brings to ``target_deg``."""
-    if not stage.feedback:
-        return CircuitError(
-            f"stage {stage.name}: a follower of {family.key} has {best[0]:.1f} deg of phase "
-            f"margin (goal {PHASE_MARGIN_GOAL_DEG:g}) and no feedback resistor to compensate; "
-            "choose an op-amp with more unity-gain phase margin or leave out the input buffers"
-        )
     ohm = _feedback_ohm(circuit, stage)
-    isolated = (
-        f"with {ISOLATION_CHOICES_OHM[-1]:g} Ohm of isolation, " if stage.isolation else ""
-    )
+    isolated = f"with {best.isolation_ohm:g} Ohm of isolation, " if best and stage.isolation else ""
     return CircuitError(
         f"stage {stage.name}: no C0G feedback capacitor from 1 pF to 1 nF gives "
         f"{target_deg:.3g} deg of phase margin on the design model (goal "
         f"{PHASE_MARGIN_GOAL_DEG:g} plus design margin) with {family.key}: best "
-        f"{best[0]:.1f} deg {isolated}with "
-        f"{capacitor_value(best[1]) if best[1] else 'no capacitor'}; what would help: a lower "
+        f"{best.phase_margin_deg if best else math.nan:.1f} deg {isolated}with "
+        f"{capacitor_value(best.farad) if best and best.farad else 'no capacitor'}; what would "
+        "help: a lower "
         f"noise gain or impedance level (feedback {ohm / 1e3:.3g} kOhm), or an op-amp with more "
         "unity-gain phase margin (--opamp)"
     )
@@ -171,21 +181,30 @@ def compensate(
     circuit: Circuit,
     budget_pct_fs: float | None = None,
     targets_deg: Mapping[str, float] | None = None,
+    strict: bool = True,
 ) -> Circuit:
     """The circuit with a C0G capacitor across every feedback group of each stage that needs
-    one (``Stage.capacitors``; designators after the existing capacitors).
+    one (``Stage.capacitors``; designators after the existing capacitors), each tendon
+    output's isolation resistor chosen with it, and junctions a decade lower where that
+    brings the capacitors' 1 kHz error within the budget. Stability is not traded: where no
+    lowering is possible the capacitors stay, and ``circuit.json`` reports the error they add
+    against the goal (``added_error_pct_fs``); only an explicit ``budget_pct_fs`` refuses.
 
     Args:
         circuit: a circuit whose op-amp family has AC figures (the ideal model is returned
             unchanged: it has no poles to compensate).
-        budget_pct_fs: the largest added error at 1 kHz (``added_error_pct_fs``); default
-            the circuit's ``error_goal_pct_fs``.
+        budget_pct_fs: the largest added error at 1 kHz (``added_error_pct_fs``), refused
+            beyond; None: the circuit's ``error_goal_pct_fs``, aimed at but not refused.
         targets_deg: a design-model margin per stage in place of ``DESIGN_MARGIN_DEG`` (where
             a measurement found the model optimistic: ``validation.stability.compensated``).
+        strict: refuse a stage that cannot reach its margin; without it, such a stage gets
+            the capacitor (and isolation) with its best margin, which ``circuit.json`` ->
+            ``stability`` reports below the goal (the compile chain's mode, see
+            ``docs/hardware.md``).
 
     Raises:
-        CircuitError: a stage cannot reach the margin, or the capacitors cost more than the
-            budget; one line naming the stage or output and what would help.
+        CircuitError: a stage cannot reach the margin, or the capacitors cost more than an
+            explicit budget; one line naming the stage or output and what would help.
     """
     family = opamp(circuit.options.opamp)
     if family.ac is None:
@@ -193,7 +212,7 @@ def compensate(
     circuit = without_compensation(circuit)
     targets = targets_deg or {}
     budget = circuit.options.error_goal_pct_fs if budget_pct_fs is None else budget_pct_fs
-    designs = _designs(circuit, family, targets)
+    designs = _designs(circuit, family, targets, strict)
     for _ in range(MAX_LOWERINGS):
         cost = _worst_error(circuit, designs)
         if cost[1] <= budget:
@@ -202,7 +221,7 @@ def compensate(
         names = [d.stage for d in slowest if d.delay_s > 0]
         better = []
         for trial in lowered_junctions(circuit, names):
-            trial_designs = _designs(trial, family, targets)
+            trial_designs = _designs(trial, family, targets, strict)
             trial_cost = _worst_error(trial, trial_designs)[1]
             if trial_cost < cost[1]:
                 better.append((trial_cost, trial, trial_designs))
@@ -211,7 +230,7 @@ def compensate(
             break
         _, circuit, designs = better[0]
     worst, error = _worst_error(circuit, designs)
-    if error <= budget:
+    if error <= budget or budget_pct_fs is None:
         return _with_capacitors(circuit, designs)
     slowest_stage = max(designs.values(), key=lambda d: d.delay_s)
     raise CircuitError(
@@ -223,12 +242,17 @@ def compensate(
 
 
 def _designs(
-    circuit: Circuit, family: OpAmpFamily, targets: Mapping[str, float]
+    circuit: Circuit, family: OpAmpFamily, targets: Mapping[str, float], strict: bool
 ) -> dict[str, StageDesign]:
     return {
-        s.name: design_stage(circuit, s, family, targets.get(s.name, DESIGN_MARGIN_DEG))
+        s.name: design_stage(circuit, s, family, targets.get(s.name, stage_target_deg(s)), strict)
         for s in circuit.stages
     }
+
+
+def stage_target_deg(stage: Stage) -> float:
+    """The design model's margin target of a stage (see ``RECTIFIER_MARGIN_DEG``)."""
+    return RECTIFIER_MARGIN_DEG if stage.role is Role.NODE else DESIGN_MARGIN_DEG
 
 
 def _worst_error(circuit: Circuit, designs: dict[str, StageDesign]) -> tuple[str, float]:
@@ -236,6 +260,11 @@ def _worst_error(circuit: Circuit, designs: dict[str, StageDesign]) -> tuple[str
     errors = added_error_pct_fs(circuit, designs)
     worst = max(errors, key=lambda k: errors[k], default="")
     return worst, errors.get(worst, 0.0)
+
+
+def compensate_in_chain(circuit: Circuit) -> Circuit:
+    """The compile chain's pass: ``compensate`` without refusing (see ``strict``)."""
+    return compensate(circuit, strict=False)
 
 
 def without_compensation(circuit: Circuit) -> Circuit:

@@ -24,6 +24,8 @@ ROW = 20
 PITCH = 6
 BYPASS = 4
 """Grid rows between a feedback resistor and the capacitor across it."""
+ISOLATION_ROW = 10
+"""Length of a tendon output's isolation-resistor row."""
 POWER_LIB = {GROUND: "power:GND", VCC: "power:VCC", VEE: "power:VEE"}
 
 
@@ -232,6 +234,10 @@ def stage_block(b: Builder, stage: Stage, package: str, unit: int) -> Block:
         names: tuple[str, ...] = (neg, pos)
         y_end = max(y_pos + lift + (2 if lift else 0), y_low)
         bus_end = max(y_pos, y_row)
+    elif stage.isolation:
+        x_right = _isolated(b, stage, (bus, top, lift), out, y_op)
+        names, y_end = outputs, max(y_op + 6, y_low)
+        bus_end = y_row
     else:
         b.row(stage.feedback[0], top, bus, x_right)
         for cap in stage.capacitors:
@@ -243,6 +249,27 @@ def stage_block(b: Builder, stage: Stage, package: str, unit: int) -> Block:
         bus_end = y_row
     b.wire((bus, top), (bus, max(bus_end, minus[1])))
     return b.block(x_right + 4 + max(label_room(n) for n in names), y_end + 4)
+
+
+def _isolated(
+    b: Builder, stage: Stage, rows: tuple[int, int, int], out: GridPoint, y_op: int
+) -> int:
+    """A tendon output behind its isolation resistor: the feedback resistor ``lift`` rows
+    above ``top`` reads the pin, the capacitor on ``top`` the op-amp's output; returns the
+    x of the pin label."""
+    bus, top, lift = rows
+    x_tap = out[0] + 2
+    x_pin = x_tap + ISOLATION_ROW
+    b.row(stage.feedback[0], top - lift, bus, x_pin)
+    if stage.capacitors:
+        b.wire((bus, top - lift), (bus, top))
+        b.row(stage.capacitors, top, bus, x_tap)
+        b.wire((x_tap, top), (x_tap, y_op))
+    b.wire(out, (x_tap, y_op))
+    b.row(stage.isolation, y_op, x_tap, x_pin)
+    b.wire((x_pin, top - lift), (x_pin, y_op), (x_pin + 4, y_op))
+    b.label(stage.outputs[0], (x_pin + 4, y_op))
+    return x_pin
 
 
 def _follower_loop(b: Builder, out: GridPoint, minus: GridPoint, y: int) -> None:

@@ -38,8 +38,10 @@ SHUNT_SPAN = 1.3
 """Length of each shunt part of a T-network input, down from its mid node ..."""
 SHUNT_DROP = 0.8
 """... after a wire this long."""
-BYPASS = 1.3
+BYPASS = 1.7
 """Distance of a feedback capacitor's row from the feedback resistor it bypasses."""
+ISOLATION_SPAN = 2.2
+"""The length of a tendon output's isolation-resistor row."""
 TAP_DROP = 1.2
 """How far below a buffer's + input row the flag of its protected net hangs."""
 
@@ -97,8 +99,9 @@ class _Items:
         self.items.append(TwoTerminal(designator, part.kind, start, end))
         cx, cy = (start[0] + end[0]) / 2, (start[1] + end[1]) / 2
         if start[1] == end[1]:
-            self.items.append(Text(designator, (cx, cy + 0.32), "center", "bottom"))
-            self.items.append(Text(part.value, (cx, cy - 0.32), "center", "top"))
+            gap = max(0.32, BODY[part.kind][1] + 0.05)
+            self.items.append(Text(designator, (cx, cy + gap), "center", "bottom"))
+            self.items.append(Text(part.value, (cx, cy - gap), "center", "top"))
         else:
             dx = BODY[part.kind][1] + 0.12
             self.items.append(Text(designator, (cx + dx, cy + 0.04), "left", "bottom"))
@@ -163,6 +166,8 @@ def _title(stage: Stage, width: float) -> list[str]:
 
 def summer_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     """An inverting summer (tendon output or inverter): feedback above the op-amp."""
+    if stage.isolation:
+        return _isolated_cell(circuit, stage, label_w)
     b = _Items(circuit)
     x_bus = label_w + INPUT_SPAN
     x_op = x_bus + 1.2
@@ -180,6 +185,37 @@ def summer_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
     b.items.append(NetLabel(out, (x_end, symbol.out[1]), label_width(out), body_left=False))
     y_low, lowest = _inputs(b, stage, label_w, x_bus, (y_fb, symbol.inn[1]))
     b.wire(stage.junction, (x_bus, y_fb), (x_bus, min(y_low, symbol.inn[1])))
+    b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
+    bottom = min(lowest - 0.7, symbol.inp[1] - 1.4)
+    return Cell(tuple(b.items), width, -bottom)
+
+
+def _isolated_cell(circuit: Circuit, stage: Stage, label_w: float) -> Cell:
+    """A tendon output behind its isolation resistor: the feedback resistor on the top row
+    reads the pin, the capacitor below it the op-amp's own output (``Stage.isolation``)."""
+    b = _Items(circuit)
+    x_bus = label_w + INPUT_SPAN
+    x_op = x_bus + 1.2
+    x_tap = x_op + OPAMP_W + 0.4
+    x_fb = x_tap + ISOLATION_SPAN
+    x_end = x_fb + 1.0
+    pin, iso = stage.outputs[0], circuit.section(stage.section).out
+    width = x_end + label_width(pin) + 0.4
+    y_top = b.title(_title(stage, width)) - 1.0
+    y_cap = y_top - (BYPASS if stage.capacitors else 0.0)
+    symbol = b.opamp(stage.section, (x_op, y_cap - 1.75))
+    y_out = symbol.out[1]
+    b.row(stage.feedback[0], (x_bus, y_top), (x_fb, y_top))
+    if stage.capacitors:
+        b.wire(stage.junction, (x_bus, y_top), (x_bus, y_cap))
+        b.row(stage.capacitors, (x_bus, y_cap), (x_tap, y_cap))
+        b.wire(iso, (x_tap, y_cap), (x_tap, y_out))
+    b.wire(iso, symbol.out, (x_tap, y_out))
+    b.row(stage.isolation, (x_tap, y_out), (x_fb, y_out))
+    b.wire(pin, (x_fb, y_top), (x_fb, y_out), (x_end, y_out))
+    b.items.append(NetLabel(pin, (x_end, y_out), label_width(pin), body_left=False))
+    y_low, lowest = _inputs(b, stage, label_w, x_bus, (y_cap, symbol.inn[1]))
+    b.wire(stage.junction, (x_bus, y_cap), (x_bus, min(y_low, symbol.inn[1])))
     b.wire(stage.junction, (x_bus, symbol.inn[1]), symbol.inn)
     bottom = min(lowest - 0.7, symbol.inp[1] - 1.4)
     return Cell(tuple(b.items), width, -bottom)
