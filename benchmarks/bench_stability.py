@@ -20,8 +20,8 @@ from dataclasses import replace
 
 from resolver_circuits.circuit.compile import build
 from resolver_circuits.circuit.passes.compensation import added_error_pct_fs, loop_designs
-from resolver_circuits.parts.opamps import OPAMPS
 from resolver_circuits.parts.capacitors import capacitor_value
+from resolver_circuits.parts.opamps import OPAMPS
 from resolver_circuits.spec import BUILTINS, builtin
 from resolver_circuits.spice.session import NgspiceSession
 from resolver_circuits.validation.stability import stability
@@ -58,7 +58,10 @@ def main() -> None:
                 overshoot = max(o.overshoot_pct for o in steps)
                 summary.append((name, family, worst, overshoot, error))
     print()
-    print("| spec | op-amp | worst phase margin (deg) | max step overshoot (%) | 1 kHz error bound (% FS) |")
+    print(
+        "| spec | op-amp | worst phase margin (deg) | max step overshoot (%) "
+        "| 1 kHz error bound (% FS) |"
+    )
     print("|---|---|---|---|---|")
     for name, family, worst, overshoot, error in summary:
         print(f"| {name} | {family} | {worst:.1f} | {overshoot:.1f} | {error:.3f} |")

@@ -9,9 +9,9 @@ Read top to bottom, this module is every step from a structure to a board's circ
    packages.
 4. ``PART_PASSES`` (``Pass``es ``Circuit -> Circuit`` that change parts): input buffers, then
    an isolation resistor inside every tendon output's loop, loads within the parts'
-   guarantees, then the feedback capacitors (and isolation resistors) that give every stage 60 deg of phase
-   margin with its cable (``circuit.passes.compensation``; it may bring a junction down a decade
-   where its capacitors would cost too much at 1 kHz).
+   guarantees, then the feedback capacitors (and isolation resistors) that give every stage
+   60 deg of phase margin with its cable (``circuit.passes.compensation``; it may bring a
+   junction down a decade where its capacitors would cost too much at 1 kHz).
 5. ``INTERFACE_PASSES``: each input's source-impedance limit on the interface.
 
 Steps 3 and 4 repeat while E-series rounding alone exceeds the nominal budget

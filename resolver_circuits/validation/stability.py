@@ -90,13 +90,7 @@ def operating_points(circuit: Circuit, seed: int = 0) -> dict[str, dict[str, flo
     A circuit without rectifiers gets one point, ``"linear"``, at 30% of every torque's full
     scale and half the bias range."""
     iface = circuit.interface
-    rng = np.random.default_rng(seed)
-    pins = {}
-    for pin in iface.inputs:
-        low = 0.2 if pin in iface.torque_pins else 0.1
-        magnitude = rng.uniform(low, DRIVE_FRACTION, CANDIDATE_POINTS) * pin.full_scale_v
-        sign = rng.choice((-1.0, 1.0), CANDIDATE_POINTS) if pin in iface.torque_pins else 1.0
-        pins[pin.name] = magnitude * sign
+    pins = candidate_points(circuit, seed)
     volts = evaluate_circuit(circuit, pins)
     points: dict[str, dict[str, float]] = {}
     for stage in circuit.stages_of(Role.NODE):
@@ -107,6 +101,20 @@ def operating_points(circuit: Circuit, seed: int = 0) -> dict[str, dict[str, flo
         points["linear"] = {p.name: 0.3 * p.full_scale_v for p in iface.torque_pins}
         points["linear"][BIAS_PIN] = 0.5 * iface.input(BIAS_PIN).full_scale_v
     return points
+
+
+def candidate_points(circuit: Circuit, seed: int = 0) -> dict[str, np.ndarray]:
+    """``CANDIDATE_POINTS`` seeded input points (pin volts): torques 20-80% of full scale of
+    either sign, the bias 10-80%."""
+    iface = circuit.interface
+    rng = np.random.default_rng(seed)
+    pins = {}
+    for pin in iface.inputs:
+        low = 0.2 if pin in iface.torque_pins else 0.1
+        magnitude = rng.uniform(low, DRIVE_FRACTION, CANDIDATE_POINTS) * pin.full_scale_v
+        sign = rng.choice((-1.0, 1.0), CANDIDATE_POINTS) if pin in iface.torque_pins else 1.0
+        pins[pin.name] = magnitude * sign
+    return pins
 
 
 def _conducting(circuit: Circuit, levels: dict[str, float]) -> dict[str, str]:

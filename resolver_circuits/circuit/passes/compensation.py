@@ -3,12 +3,12 @@
 Each stage's loop is designed on the nodal model of ``circuit.passes.loop_model`` (the AC
 macro-model, input capacitance, loads, ``CABLE_F`` on tendon outputs; a rectifier with each
 diode conducting in turn). A stage whose margin is below its target (``DESIGN_MARGIN_DEG``,
-``RECTIFIER_MARGIN_DEG``: the 60 deg goal plus the model's optimism measured in ngspice) gets the smallest E12 C0G
-capacitor (``parts.capacitors``) across each of its feedback groups that reaches it: the
-capacitor's zero cancels the pole of the feedback resistance against the junction's
-capacitance. A tendon output (``Stage.isolation``) chooses its isolation resistor with its
-capacitor (``circuit.passes.isolation``): the capacitor then reads the op-amp's own output.
-``validation.stability`` measures the result in ngspice.
+``RECTIFIER_MARGIN_DEG``: the 60 deg goal plus the model's optimism measured in ngspice) gets
+the smallest E12 C0G capacitor (``parts.capacitors``) across each of its feedback groups that
+reaches it: the capacitor's zero cancels the pole of the feedback resistance against the
+junction's capacitance. A tendon output (``Stage.isolation``) chooses its isolation resistor
+with its capacitor (``circuit.passes.isolation``): the capacitor then reads the op-amp's own
+output. ``validation.stability`` measures the result in ngspice.
 
 What the capacitors cost at ``ERROR_FREQUENCY_HZ``: each stage delays its signal by about
 ``R_f C_f``; the mismatch of those delays, bounded by ``circuit.passes.delay_error``, is
@@ -90,7 +90,8 @@ def design_stage(
     a tendon output, with the smallest isolation resistor (``ISOLATION_CHOICES_OHM``, those
     its part can drive) that allows it: a larger one than needed leaves the cable's pole-zero
     pair inside the closed loop's band, and the step rings (measured: 31% overshoot on one-dof
-    with OPA4192 and 499 Ohm, 1% with 100 Ohm). A follower has no feedback to compensate: its own margin is reported, never refused.
+    with OPA4192 and 499 Ohm, 1% with 100 Ohm). A follower has no feedback to compensate: its
+    own margin is reported, never refused.
 
     Raises:
         CircuitError: with ``strict``, no capacitor from 1 pF to 1 nF does; one line naming
@@ -126,7 +127,8 @@ def _isolation_choices(circuit: Circuit, stage: Stage) -> tuple[float, ...]:
         r
         for r in ISOLATION_CHOICES_OHM[1:]
         if next(
-            x for x in output_loads(with_isolation(circuit, stage.name, r), external)
+            x
+            for x in output_loads(with_isolation(circuit, stage.name, r), external)
             if x.stage == stage.name
         ).ok
     ]

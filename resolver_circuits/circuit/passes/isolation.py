@@ -68,9 +68,7 @@ def isolate_outputs(circuit: Circuit) -> Circuit:
         replace(sec, out=moved[sec.designator]) if sec.designator in moved else sec
         for sec in circuit.sections
     )
-    return replace(
-        circuit, parts=(*circuit.parts, *added), sections=sections, stages=tuple(stages)
-    )
+    return replace(circuit, parts=(*circuit.parts, *added), sections=sections, stages=tuple(stages))
 
 
 def isolation_ohm(circuit: Circuit, stage: Stage) -> float:
@@ -93,3 +91,21 @@ def with_isolation(circuit: Circuit, stage_name: str, ohm: float) -> Circuit:
         for p in circuit.parts
     )
     return replace(circuit, parts=parts)
+
+
+def without_isolation(circuit: Circuit) -> Circuit:
+    """The circuit with every tendon output driven straight from its op-amp (no isolation
+    resistor; a capacitor on the op-amp side moves to the pin): the board as it was before
+    this pass, for comparisons."""
+    dropped = {d for s in circuit.stages for d in s.isolation}
+    if not dropped:
+        return circuit
+    outs = {isolated_net(s.outputs[0]): s.outputs[0] for s in circuit.stages if s.isolation}
+    parts = tuple(
+        replace(p, nets=tuple(outs.get(n, n) for n in p.nets))
+        for p in circuit.parts
+        if p.designator not in dropped
+    )
+    sections = tuple(replace(s, out=outs.get(s.out, s.out)) for s in circuit.sections)
+    stages = tuple(replace(s, isolation=()) for s in circuit.stages)
+    return replace(circuit, parts=parts, sections=sections, stages=stages)

@@ -2,16 +2,15 @@
 
 The op-amp is the AC macro-model's transfer (``spice.ac_model``): ``A(f) = A0 / ((1 + j f A0 /
 GBW)(1 + j f / f2))`` behind its open-loop output impedance. The stage's network is solved for
-the voltage its junction returns when the op-amp's internal source is 1 V: the junction
-carries the input capacitance and every input resistance (its source end at AC ground: every
-source is a low-impedance op-amp output or a driven pin); each net the stage drives carries
-the inputs it feeds (their far ends at virtual grounds), and a tendon output carries the
-external load and ``CABLE_F`` (behind its isolation resistor, when it has one: the feedback
-resistor reads the pin, the capacitor the op-amp output). A rectifier is solved with each diode conducting in turn: the
-conducting diode a short (its dynamic resistance is neglected), the other its junction
+the voltage its junction returns when the op-amp's internal source is 1 V: the junction carries
+the input capacitance and every input resistance (its source end at AC ground: every source is a
+low-impedance op-amp output or a driven pin); each net the stage drives carries the inputs it
+feeds (their far ends at virtual grounds), and a tendon output carries the external load and
+``CABLE_F`` (behind its isolation resistor, when it has one: the feedback resistor reads the
+pin, the capacitor the op-amp output). A rectifier is solved with each diode conducting in turn:
+the conducting diode a short (its dynamic resistance is neglected), the other its junction
 capacitance. This is what ``circuit.passes.compensation`` designs with; ``validation.stability``
-measures the same loops in ngspice.
-"""
+measures the same loops in ngspice."""
 
 from __future__ import annotations
 
