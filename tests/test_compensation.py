@@ -15,7 +15,10 @@ from resolver_circuits.circuit.passes.compensation import (
     added_error_pct_fs,
     compensate,
     design_stage,
+    stage_target_deg,
+    without_compensation,
 )
+from resolver_circuits.circuit.passes.isolation import without_isolation
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.capacitors import (
     C0G_E12_F,
@@ -32,8 +35,15 @@ from resolver_circuits.validation.steps import OVERSHOOT_GOAL_PCT, step_overshoo
 
 
 def built(name: str, family: str, grade: str) -> Circuit:
+    """The chain's circuit without its feedback capacitors (isolation resistors kept)."""
     spec = builtin(name)
-    return build(spec, options=replace(spec.circuit, opamp=family, opamp_grade=grade)).circuit
+    options = replace(spec.circuit, opamp=family, opamp_grade=grade)
+    return without_compensation(build(spec, options=options).circuit)
+
+
+def bare(name: str, family: str, grade: str) -> Circuit:
+    """The board as it was before issue 17: no isolation resistors, no capacitors."""
+    return without_isolation(built(name, family, grade))
 
 
 @pytest.fixture(scope="module")
@@ -95,16 +105,24 @@ def test_every_compensated_stage_reaches_the_design_margin_on_the_model(one_dof:
     family = opamp("opa2192")
     circuit = compensate(one_dof)
     for before, after in zip(one_dof.stages, circuit.stages, strict=True):
-        design = design_stage(one_dof, before, family)
+        design = design_stage(one_dof, before, family, stage_target_deg(before))
         farad = circuit.part(after.capacitors[0]).farad if after.capacitors else 0.0
-        assert design.farad == farad and design.phase_margin_deg >= 61.0
+        assert design.farad == farad and design.phase_margin_deg >= stage_target_deg(before)
 
 
-def test_a_stage_that_cannot_reach_60_deg_is_one_line_naming_it() -> None:
-    circuit = built("fully-coupled", "tl07x", "TL074C")
-    with pytest.raises(CircuitError, match=r"^stage F_f4: .*isolation resistor") as error:
-        compensate(circuit)
-    assert "\n" not in str(error.value)
+def test_a_stage_that_cannot_reach_60_deg_is_one_line_naming_it(one_dof: Circuit) -> None:
+    family = opamp("opa2192")
+    assert family.ac is not None
+    poor = replace(family, ac=replace(family.ac, phase_margin_deg=30.0))  # a 30 deg follower
+    stage = next(s for s in one_dof.stages if s.name == "F_f2")  # 59.8 deg at best
+    with pytest.raises(CircuitError, match=r"^stage F_f2: .*499 Ohm of isolation.*what would help"):
+        design_stage(one_dof, stage, poor)
+    try:
+        design_stage(one_dof, stage, poor)
+    except CircuitError as error:
+        assert "\n" not in str(error)
+    kept = design_stage(one_dof, stage, poor, strict=False)  # the chain's mode: best, reported
+    assert kept.phase_margin_deg < 60.0 and kept.isolation_ohm > 0
 
 
 def test_added_error_is_the_delay_mismatch_and_zero_without_capacitors(one_dof: Circuit) -> None:
@@ -113,7 +131,7 @@ def test_added_error_is_the_delay_mismatch_and_zero_without_capacitors(one_dof: 
     errors = added_error_pct_fs(one_dof, designs)
     assert set(errors) == {p.name for p in one_dof.interface.force_pins}
     assert all(0.0 <= e < one_dof.options.error_goal_pct_fs for e in errors.values())
-    none = {k: replace(d, delay_s=0.0) for k, d in designs.items()}
+    none = {k: replace(d, farad=0.0) for k, d in designs.items()}
     assert all(e == 0.0 for e in added_error_pct_fs(one_dof, none).values())
     with pytest.raises(CircuitError, match=r"add .* at 1000 Hz"):
         compensate(one_dof, budget_pct_fs=1e-6)
@@ -128,7 +146,7 @@ def test_compensated_board_measures_60_deg_and_steps_within_10_pct(
     assert all(w.phase_margin_deg >= 60.0 for w in measured.worst())
     overshoots = step_overshoots(circuit, session)
     assert overshoots and max(o.overshoot_pct for o in overshoots) <= OVERSHOOT_GOAL_PCT
-    before = step_overshoots(built("fully-coupled", "tl07x", "TL074C"), session)
+    before = step_overshoots(bare("fully-coupled", "tl07x", "TL074C"), session)
     assert max(o.overshoot_pct for o in before) > 25.0  # 20 deg rings: the check can fail
 
 
@@ -140,7 +158,9 @@ def test_circuit_json_reports_every_stage_loop_and_its_capacitor(one_dof: Circui
     assert [r["stage"] for r in rows] == [s.name for s in one_dof.stages]
     assert all(r["phase_margin_deg"] >= 60.0 and r["crossover_hz"] > 1e5 for r in rows)
     assert any(r["capacitor"] for r in rows)
-    uncompensated = _stability_document(built("fully-coupled", "tl07x", "TL074C"))
+    outputs = {s.name for s in one_dof.stages if s.isolation}
+    assert outputs and all((r["isolation_ohm"] is not None) == (r["stage"] in outputs) for r in rows)
+    uncompensated = _stability_document(bare("fully-coupled", "tl07x", "TL074C"))
     assert min(r["phase_margin_deg"] for r in uncompensated) < 25.0
     assert all(r["capacitor"] is None for r in uncompensated)
 
@@ -174,14 +194,10 @@ def test_kicad_schematic_and_netlist_carry_the_capacitors(extras: bool, tmp_path
 
 @pytest.mark.spice
 @pytest.mark.slow
-def test_a_stage_the_measurement_finds_short_is_designed_again(session: NgspiceSession) -> None:
-    """fully-coupled OPA4192: the model gives X2 1 pF (63 deg on the model, 56 measured);
-    the second round gives it more and every stage measures 60 deg or more."""
+def test_the_chain_design_measures_60_deg_without_a_second_round(session: NgspiceSession) -> None:
+    """fully-coupled OPA4192: the per-role targets (rectifiers 69 deg on the model) make the
+    first design measure 60 deg or more in ngspice; at 61 deg on the model X2 measured 56."""
     circuit = built("fully-coupled", "opa2192", "OPA4192I")
-    first = compensate(circuit)
-    x2 = next(s for s in first.stages if s.name == "X2")
-    assert [first.part(d).value for d in x2.capacitors] == ["1p", "1p"]
     final, measured = compensated(circuit, session)
-    x2 = next(s for s in final.stages if s.name == "X2")
-    assert final.part(x2.capacitors[0]).farad > 1e-12
+    assert final == compensate(circuit)  # no stage was designed again
     assert min(w.phase_margin_deg for w in measured.worst()) >= 60.0

@@ -13,6 +13,8 @@ import pytest
 from resolver_circuits.circuit.compile import build
 from resolver_circuits.circuit.interface import Interface
 from resolver_circuits.circuit.model import Circuit
+from resolver_circuits.circuit.passes.compensation import without_compensation
+from resolver_circuits.circuit.passes.isolation import without_isolation
 from resolver_circuits.circuit.passes.loop_model import LoopResponse, second_pole_hz, stage_loops
 from resolver_circuits.parts.opamps import OPAMP_NAMES, opamp
 from resolver_circuits.spec import builtin
@@ -61,9 +63,11 @@ def test_ideal_model_has_no_ac_figures() -> None:
 
 @pytest.fixture(scope="module")
 def coupled() -> Circuit:
-    """fully-coupled built with TL074C (the review's board), no feedback capacitors."""
+    """fully-coupled built with TL074C as the review saw it: no feedback capacitors, no
+    isolation resistors (the compile chain adds both now)."""
     spec = builtin("fully-coupled")
-    return build(spec, options=replace(spec.circuit, opamp="tl07x", opamp_grade="TL074C")).circuit
+    options = replace(spec.circuit, opamp="tl07x", opamp_grade="TL074C")
+    return without_isolation(without_compensation(build(spec, options=options).circuit))
 
 
 def test_operating_points_make_every_rectifier_diode_conduct(coupled: Circuit) -> None:
