@@ -12,6 +12,7 @@ from resolver_circuits.circuit.compile import TOLERANCE_DRAWS, Build
 from resolver_circuits.circuit.model import Circuit, is_t_network
 from resolver_circuits.circuit.passes.compensation import (
     ERROR_FREQUENCY_HZ,
+    PHASE_MARGIN_GOAL_DEG,
     added_error_pct_fs,
     loop_designs,
 )
@@ -131,6 +132,7 @@ def _stability_document(circuit: Circuit) -> list[dict[str, Any]]:
             ),
             "capacitor": capacitor_value(d.farad) if d.farad > 0 else None,
             "isolation_ohm": d.isolation_ohm if d.isolation_ohm > 0 else None,
+            "meets_goal": bool(d.phase_margin_deg >= PHASE_MARGIN_GOAL_DEG),
             "method": "nodal model, 200 pF on every tendon output",
         }
         for d in loop_designs(circuit)

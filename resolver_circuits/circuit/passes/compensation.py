@@ -19,7 +19,7 @@ aimed at the error goal, with junctions brought a decade lower
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 from resolver_circuits.circuit.model import Circuit, Part, PartKind, Role, Stage
@@ -31,7 +31,7 @@ from resolver_circuits.circuit.passes.isolation import (
     with_isolation,
 )
 from resolver_circuits.circuit.passes.loads import output_loads
-from resolver_circuits.circuit.passes.loop_model import stage_loops
+from resolver_circuits.circuit.passes.loop_model import Conductances, conductances, stage_loops
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.capacitors import C0G_E12_F, capacitor_value
 from resolver_circuits.parts.opamps import opamp
@@ -47,6 +47,8 @@ nodal model (fully-coupled X2 with OPA4192: 63.2 on the model, 55.8 measured; th
 diode's series and dynamic resistance matter there, and the model takes it as a short)."""
 ERROR_FREQUENCY_HZ = 1e3
 MAX_LOWERINGS = 8
+COARSE_STEP = 3
+"""The capacitor search's stride through the E12 values (four per decade) before it refines."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,14 +67,18 @@ class StageDesign:
 
 
 def _margin(
-    circuit: Circuit, stage: Stage, family: OpAmpFamily, farad: float
+    circuit: Circuit,
+    stage: Stage,
+    family: OpAmpFamily,
+    farad: float,
+    base: Conductances | None = None,
 ) -> tuple[float, float]:
-    """(worst phase margin, its crossover) with ``farad`` across every feedback group."""
-    loops = stage_loops(circuit, stage, family, tuple(farad for _ in stage.feedback))
-    worst = min(
-        loops, key=lambda r: r.phase_margin_deg() if math.isfinite(r.phase_margin_deg()) else -1e9
-    )
-    return worst.phase_margin_deg(), worst.crossover_hz()
+    """(worst phase margin, its crossover) with ``farad`` across every feedback group
+    (a margin that cannot be computed counts as -inf)."""
+    loops = stage_loops(circuit, stage, family, tuple(farad for _ in stage.feedback), base)
+    found = [(r.phase_margin_deg(), r) for r in loops]
+    margin, worst = min(found, key=lambda m: m[0] if math.isfinite(m[0]) else -math.inf)
+    return margin, worst.crossover_hz()
 
 
 def _feedback_ohm(circuit: Circuit, stage: Stage) -> float:
@@ -97,24 +103,53 @@ def design_stage(
         CircuitError: with ``strict``, no capacitor from 1 pF to 1 nF does; one line naming
             the stage (without ``strict``, the design with the best margin is returned).
     """
-    ohm = _feedback_ohm(circuit, stage)
-    found: list[StageDesign] = []
+    ohm, base = _feedback_ohm(circuit, stage), conductances(circuit, stage)
     best: StageDesign | None = None
     for r_iso in _isolation_choices(circuit, stage):
         trial = with_isolation(circuit, stage.name, r_iso) if r_iso else circuit
-        for farad in (0.0, *C0G_E12_F) if stage.feedback else (0.0,):
-            margin, crossover = _margin(trial, stage, family, farad)
-            design = StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso)
-            if math.isfinite(margin) and margin >= target_deg:
-                found.append(design)
-                break
-            if math.isfinite(margin) and (best is None or margin > best.phase_margin_deg):
-                best = design
-    if found:
-        return found[0]
+
+        def design(farad: float, r_iso: float = r_iso, trial: Circuit = trial) -> StageDesign:
+            margin, crossover = _margin(trial, stage, family, farad, base)
+            return StageDesign(stage.name, farad, crossover, margin, ohm * farad, r_iso)
+
+        found, tried = _smallest(design, target_deg, stage.feedback != ())
+        if found is not None:
+            return found
+        best = max((d for d in (best, *tried) if d is not None), key=_margin_of, default=None)
     if best is not None and (not strict or not stage.feedback):
         return best
     raise _refusal(circuit, stage, family, target_deg, best)
+
+
+def _margin_of(design: StageDesign) -> float:
+    return design.phase_margin_deg if math.isfinite(design.phase_margin_deg) else -math.inf
+
+
+def _smallest(
+    design: Callable[[float], StageDesign], target_deg: float, has_feedback: bool
+) -> tuple[StageDesign | None, list[StageDesign]]:
+    """The design with the smallest capacitor (none first) that reaches ``target_deg``, and
+    every design tried: every third E12 value first, then the two below the first that
+    reaches it, or the four around the best when none does (the margin rises with the
+    capacitor up to a single peak)."""
+    tried = [design(0.0)]
+    if _margin_of(tried[0]) >= target_deg or not has_feedback:
+        return (tried[0] if _margin_of(tried[0]) >= target_deg else None), tried
+    values = C0G_E12_F
+    for k in range(0, len(values), COARSE_STEP):
+        coarse = design(values[k])
+        tried.append(coarse)
+        if _margin_of(coarse) >= target_deg:
+            for fine in values[max(k - COARSE_STEP + 1, 0) : k]:
+                tried.append(design(fine))
+                if _margin_of(tried[-1]) >= target_deg:
+                    return tried[-1], tried
+            return coarse, tried
+    peak = values.index(max(tried[1:], key=_margin_of).farad)  # none reaches it: refine the peak
+    for k in range(max(peak - COARSE_STEP + 1, 0), min(peak + COARSE_STEP, len(values))):
+        if k != peak:
+            tried.append(design(values[k]))
+    return None, tried
 
 
 def _isolation_choices(circuit: Circuit, stage: Stage) -> tuple[float, ...]:
@@ -148,7 +183,7 @@ def _refusal(
     return CircuitError(
         f"stage {stage.name}: no C0G feedback capacitor from 1 pF to 1 nF gives "
         f"{target_deg:.3g} deg of phase margin on the design model (goal "
-        f"{PHASE_MARGIN_GOAL_DEG:g} plus design margin) with {family.key}: best "
+        f"{PHASE_MARGIN_GOAL_DEG:g}) with {family.key}: best "
         f"{best.phase_margin_deg if best else math.nan:.1f} deg {isolated}with "
         f"{capacitor_value(best.farad) if best and best.farad else 'no capacitor'}; what would "
         "help: a lower "
@@ -265,7 +300,11 @@ def _worst_error(circuit: Circuit, designs: dict[str, StageDesign]) -> tuple[str
 
 
 def compensate_in_chain(circuit: Circuit) -> Circuit:
-    """The compile chain's pass: ``compensate`` without refusing (see ``strict``)."""
+    """The compile chain's pass: ``compensate`` without refusing (``strict=False``). A stage
+    whose best design stays below the goal keeps it, and ``circuit.json`` -> ``stability``
+    marks it (``meets_goal``): with the TL074C a few structures have such a stage (a summer
+    whose noise gain is near 1 meets the part's own 56 deg), and refusing them would refuse
+    the default part there (docs/validation.md, "Stability")."""
     return compensate(circuit, strict=False)
 
 

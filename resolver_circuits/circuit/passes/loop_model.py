@@ -141,34 +141,56 @@ class _Network:
     """Each feedback capacitor's admittance alone."""
 
 
-def _network(
-    circuit: Circuit, stage: Stage, ac: AcFigures, feedback_f: tuple[float, ...]
-) -> _Network:
-    w = 2j * np.pi * FREQUENCIES_HZ
-    g_junction = sum(
+@dataclass(frozen=True, slots=True)
+class Conductances:
+    """A stage's resistive network, computed once per stage and reused for every capacitor a
+    design tries: the junction's input conductance, each feedback group's, and the load of
+    each net it drives (a summer's output, a rectifier's op-amp output then its branches) with
+    whether that net is a cabled tendon output."""
+
+    junction_s: float
+    feedback_s: tuple[float, ...]
+    loads_s: tuple[float, ...]
+    cabled: tuple[bool, ...]
+
+
+def conductances(circuit: Circuit, stage: Stage) -> Conductances:
+    """The stage's ``Conductances`` (see ``_source_ohm`` for what drives each input)."""
+    junction = sum(
         1.0 / (_from_junction_ohm(tuple(circuit.part(d) for d in g)) + _source_ohm(circuit, net, g))
         for net, g in zip(stage.sources, stage.inputs, strict=True)
     )
-    capacitors = tuple(w * c for c in feedback_f)
-    feedback = tuple(
-        1.0 / sum(circuit.part(d).ohm for d in group) + y_c
-        for group, y_c in zip(stage.feedback, capacitors, strict=True)
-    )
+    feedback = tuple(1.0 / sum(circuit.part(d).ohm for d in g) for g in stage.feedback)
     nets = stage.outputs if stage.role is Role.NODE else stage.outputs[:1]
-    pins = circuit.interface.output_names
-    loads = tuple(_net_load_s(circuit, n) + w * (CABLE_F if n in pins else 0.0) for n in nets)
-    junction = g_junction + w * (ac.input_cm_f + ac.input_diff_f)
+    pins = set(circuit.interface.output_names)
+    loads = tuple(_net_load_s(circuit, n) for n in nets)
+    return Conductances(junction, feedback, loads, tuple(n in pins for n in nets))
+
+
+def _network(base: Conductances, ac: AcFigures, feedback_f: tuple[float, ...]) -> _Network:
+    w = 2j * np.pi * FREQUENCIES_HZ
+    capacitors = tuple(w * c for c in feedback_f)
+    feedback = tuple(g + y_c for g, y_c in zip(base.feedback_s, capacitors, strict=True))
+    loads = tuple(
+        g + w * (CABLE_F if cabled else 0.0)
+        for g, cabled in zip(base.loads_s, base.cabled, strict=True)
+    )
+    junction = base.junction_s + w * (ac.input_cm_f + ac.input_diff_f)
     return _Network(junction, feedback, loads, capacitors)
 
 
 def stage_loops(
-    circuit: Circuit, stage: Stage, family: OpAmpFamily, feedback_f: tuple[float, ...]
+    circuit: Circuit,
+    stage: Stage,
+    family: OpAmpFamily,
+    feedback_f: tuple[float, ...],
+    base: Conductances | None = None,
 ) -> tuple[LoopResponse, ...]:
     """The stage's loop gain with capacitors ``feedback_f`` across its feedback groups (one
     per group, 0 for none): one response for a summer or a buffer, one per conducting diode
-    for a rectifier (branch order)."""
+    for a rectifier (branch order). ``base``: the stage's ``conductances``, if already known."""
     ac, f = _ac(family), FREQUENCIES_HZ
-    net = _network(circuit, stage, ac, feedback_f)
+    net = _network(base or conductances(circuit, stage), ac, feedback_f)
     a, fb, loads, junction = open_loop(family, f), net.feedback, net.loads, net.junction
     if stage.role is Role.BUFFER:  # a follower: its junction is its output
         follows = _series_input(circuit, stage, ac, f)
