@@ -8,11 +8,13 @@ Read top to bottom, this module is every step from a structure to a board's circ
 3. ``circuit.realisation.lower.lower``: the values (E-series, series pairs, T-networks), parts and
    packages.
 4. ``PART_PASSES`` (``Pass``es ``Circuit -> Circuit`` that change parts): input buffers, then
-   an isolation resistor inside every tendon output's loop, loads within the parts'
-   guarantees, then the feedback capacitors (and isolation resistors) that give every stage
-   60 deg of phase margin with its cable (``circuit.passes.compensation``; it may bring a
-   junction down a decade where its capacitors would cost too much at 1 kHz).
-5. ``INTERFACE_PASSES``: each input's source-impedance limit on the interface.
+   an isolation resistor inside every tendon output's loop, then loads within the parts'
+   guarantees.
+5. ``STABILITY_PASSES``: the feedback capacitors (and isolation resistors) that give every
+   stage 60 deg of phase margin with its cable (``circuit.passes.compensation``; it may bring
+   a junction down a decade, every ratio kept, where its capacitors would cost too much at
+   1 kHz). They change nothing at DC, so they run once, on the values step 3 and 4 chose.
+6. ``INTERFACE_PASSES``: each input's source-impedance limit on the interface.
 
 Steps 3 and 4 repeat while E-series rounding alone exceeds the nominal budget
 (``nominal_budget_pct_fs``), with the series-pair threshold halved each time; the attempt with
@@ -100,8 +102,8 @@ PART_PASSES = (
     Pass("input buffers", add_input_buffers, lambda c: c.options.input_buffers),
     Pass("output isolation", isolate_outputs),
     Pass("loads", _relieve_loads),
-    Pass("compensation", compensate_in_chain),
 )
+STABILITY_PASSES = (Pass("compensation", compensate_in_chain),)
 INTERFACE_PASSES = (Pass("source limits", _with_source_limits),)
 LOWERING_STEPS = ("design", "values")
 
@@ -165,11 +167,12 @@ def build(
     designed = design(resolver, request.max_torque_nm, request.options)
     inputs = _nominal_inputs(request, resolver, designed.scaling.max_bias_n)
     circuit, nominal, part_passes = _realise(resolver, request, designed, inputs)
+    circuit, stability_passes = run_passes(STABILITY_PASSES, circuit)
     circuit, final_passes = run_passes(INTERFACE_PASSES, circuit)
     forces, tau, bias = (x[:TOLERANCE_POINTS] for x in inputs)
     tolerance = circuit.options.resistor_tolerance_pct / 100.0
     spread = tolerance_error(circuit, forces, tau, bias, tolerance, trials=TOLERANCE_DRAWS)
-    passes = (*LOWERING_STEPS, *part_passes, *final_passes)
+    passes = (*LOWERING_STEPS, *part_passes, *stability_passes, *final_passes)
     return Build(request, resolver, circuit, nominal, spread, passes)
 
 
