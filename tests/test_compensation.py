@@ -14,11 +14,10 @@ from resolver_circuits.circuit.model import Circuit, PartKind
 from resolver_circuits.circuit.passes.compensation import (
     added_error_pct_fs,
     compensate,
-    design_stage,
-    stage_target_deg,
     without_compensation,
 )
 from resolver_circuits.circuit.passes.isolation import without_isolation
+from resolver_circuits.circuit.passes.stage_design import design_stage, stage_target_deg
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.capacitors import (
     C0G_E12_F,
@@ -159,7 +158,8 @@ def test_circuit_json_reports_every_stage_loop_and_its_capacitor(one_dof: Circui
     assert all(r["phase_margin_deg"] >= 60.0 and r["crossover_hz"] > 1e5 for r in rows)
     assert any(r["capacitor"] for r in rows)
     outputs = {s.name for s in one_dof.stages if s.isolation}
-    assert outputs and all((r["isolation_ohm"] is not None) == (r["stage"] in outputs) for r in rows)
+    assert outputs
+    assert all((r["isolation_ohm"] is not None) == (r["stage"] in outputs) for r in rows)
     uncompensated = _stability_document(bare("fully-coupled", "tl07x", "TL074C"))
     assert min(r["phase_margin_deg"] for r in uncompensated) < 25.0
     assert all(r["capacitor"] is None for r in uncompensated)

@@ -13,7 +13,6 @@ from resolver_circuits.circuit.compile import build
 from resolver_circuits.circuit.ideal.nominal import evaluate_circuit
 from resolver_circuits.circuit.model import Circuit, PartKind, Role
 from resolver_circuits.circuit.passes.compensation import (
-    DESIGN_MARGIN_DEG,
     ERROR_FREQUENCY_HZ,
     loop_designs,
     without_compensation,
@@ -25,6 +24,7 @@ from resolver_circuits.circuit.passes.isolation import (
     without_isolation,
 )
 from resolver_circuits.circuit.passes.loop_model import stage_loops
+from resolver_circuits.circuit.passes.stage_design import DESIGN_MARGIN_DEG
 from resolver_circuits.parts.opamps import OPAMPS, opamp
 from resolver_circuits.spec import BUILTINS, builtin
 from resolver_circuits.spice.netlist import write_netlist
@@ -110,7 +110,8 @@ def test_the_isolation_resistor_is_what_lets_the_tl074_outputs_reach_60_deg(
     family = opamp("tl07x")
     bare = without_isolation(coupled)
     short = []
-    for before, after in zip(bare.stages_of(Role.OUTPUT), coupled.stages_of(Role.OUTPUT)):
+    pairs = zip(bare.stages_of(Role.OUTPUT), coupled.stages_of(Role.OUTPUT), strict=True)
+    for before, after in pairs:
         best_bare = max(
             min(r.phase_margin_deg() for r in stage_loops(bare, before, family, (c,)))
             for c in (0.0, 2.2e-12, 4.7e-12, 10e-12, 22e-12, 47e-12, 100e-12)

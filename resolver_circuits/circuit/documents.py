@@ -12,10 +12,10 @@ from resolver_circuits.circuit.compile import TOLERANCE_DRAWS, Build
 from resolver_circuits.circuit.model import Circuit, is_t_network
 from resolver_circuits.circuit.passes.compensation import (
     ERROR_FREQUENCY_HZ,
-    PHASE_MARGIN_GOAL_DEG,
     added_error_pct_fs,
     loop_designs,
 )
+from resolver_circuits.circuit.passes.stage_design import PHASE_MARGIN_GOAL_DEG
 from resolver_circuits.circuit.realisation.techniques import min_tension_bound_n
 from resolver_circuits.jsontext import json_text
 from resolver_circuits.parts.capacitors import capacitor_value

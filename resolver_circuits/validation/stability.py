@@ -21,12 +21,9 @@ import numpy as np
 from resolver_circuits.circuit.ideal.nominal import evaluate_circuit
 from resolver_circuits.circuit.interface import BIAS_PIN
 from resolver_circuits.circuit.model import Circuit, Role
-from resolver_circuits.circuit.passes.compensation import (
-    PHASE_MARGIN_GOAL_DEG,
-    compensate,
-    stage_target_deg,
-)
+from resolver_circuits.circuit.passes.compensation import compensate
 from resolver_circuits.circuit.passes.loop_model import CABLE_F
+from resolver_circuits.circuit.passes.stage_design import PHASE_MARGIN_GOAL_DEG, stage_target_deg
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.opamps import opamp
 from resolver_circuits.spice.ac_model import ac_model
