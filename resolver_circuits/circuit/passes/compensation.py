@@ -15,7 +15,7 @@ aimed at the error goal, with junctions brought a decade lower
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 
 from resolver_circuits.circuit.model import Circuit, Part, PartKind, Role
@@ -98,23 +98,11 @@ def compensate(
     circuit = without_compensation(circuit)
     targets = targets_deg or {}
     budget = circuit.options.error_goal_pct_fs if budget_pct_fs is None else budget_pct_fs
-    designs = _designs(circuit, family, targets, strict)
-    for _ in range(MAX_LOWERINGS):
-        cost = _worst_error(circuit, designs)
-        if cost[1] <= budget:
-            return _with_capacitors(circuit, designs)
-        slowest = sorted(designs.values(), key=lambda d: -d.delay_s)
-        names = [d.stage for d in slowest if d.delay_s > 0]
-        better = []
-        for trial in lowered_junctions(circuit, names):
-            trial_designs = _designs(trial, family, targets, strict)
-            trial_cost = _worst_error(trial, trial_designs)[1]
-            if trial_cost < cost[1]:
-                better.append((trial_cost, trial, trial_designs))
-                break
-        if not better:
-            break
-        _, circuit, designs = better[0]
+
+    def design_all(c: Circuit) -> dict[str, StageDesign]:
+        return _designs(c, family, targets, strict)
+
+    circuit, designs = _within_budget(circuit, design_all(circuit), design_all, budget)
     worst, error = _worst_error(circuit, designs)
     if error <= budget or budget_pct_fs is None:
         return _with_capacitors(circuit, designs)
@@ -125,6 +113,28 @@ def compensate(
         f"{slowest_stage.delay_s * 1e9:.0f} ns, and no junction can come down a decade); "
         "choose a faster op-amp (--opamp) or a wider error goal"
     )
+
+
+Designs = dict[str, StageDesign]
+
+
+def _within_budget(
+    circuit: Circuit, designs: Designs, design_all: Callable[[Circuit], Designs], budget: float
+) -> tuple[Circuit, Designs]:
+    """One junction a decade lower at a time, the slowest first whose lowering shrinks the
+    worst output's bound, while that bound exceeds ``budget`` (``MAX_LOWERINGS`` at most)."""
+    for _ in range(MAX_LOWERINGS):
+        cost = _worst_error(circuit, designs)[1]
+        if cost <= budget:
+            break
+        slowest = sorted(designs.values(), key=lambda d: -d.delay_s)
+        trials = lowered_junctions(circuit, [d.stage for d in slowest if d.delay_s > 0])
+        redesigned = ((trial, design_all(trial)) for trial in trials)
+        step = next((t for t in redesigned if _worst_error(*t)[1] < cost), None)
+        if step is None:
+            break
+        circuit, designs = step
+    return circuit, designs
 
 
 def _designs(

@@ -11,7 +11,7 @@ output stays within its guarantee and every resistor within its family's range.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 
 from resolver_circuits.circuit.model import Circuit
 from resolver_circuits.circuit.passes.loads import DECADE, output_loads, scale_junctions
@@ -23,16 +23,15 @@ def _fits(circuit: Circuit, name: str) -> bool:
     return all(circuit.part(d).ohm >= low for g in (*stage.inputs, *stage.feedback) for d in g)
 
 
-def lowered_junctions(circuit: Circuit, names: Iterable[str]) -> tuple[Circuit, ...]:
-    """The circuit with each named junction (in order) a decade lower, where that keeps every
-    op-amp output that was within its guarantee within it and every resistor in range."""
+def lowered_junctions(circuit: Circuit, names: Iterable[str]) -> Iterator[Circuit]:
+    """The circuit with each named junction (in order, lazily) a decade lower, where that
+    keeps every op-amp output that was within its guarantee within it and every resistor in
+    range."""
     external = circuit.options.load_ohm
     fine = {x.stage for x in output_loads(circuit, external) if x.ok}
-    found = []
     for name in names:
         trial = scale_junctions(circuit, {name}, 1.0 / DECADE)
-        if not _fits(trial, name):
-            continue
-        if all(x.ok for x in output_loads(trial, external) if x.stage in fine):
-            found.append(trial)
-    return tuple(found)
+        if _fits(trial, name) and all(
+            x.ok for x in output_loads(trial, external) if x.stage in fine
+        ):
+            yield trial
