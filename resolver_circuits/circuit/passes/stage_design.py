@@ -175,8 +175,8 @@ def _refusal(
         f"{PHASE_MARGIN_GOAL_DEG:g}) with {family.key}: best "
         f"{best.phase_margin_deg if best else math.nan:.1f} deg {isolated}with "
         f"{capacitor_value(best.farad) if best and best.farad else 'no capacitor'}; what would "
-        "help: a lower "
-        f"noise gain or impedance level (feedback {ohm / 1e3:.3g} kOhm), or an op-amp with more "
+        "help: more noise gain at high frequency (an RC from the junction to ground, not built), "
+        f"a lower impedance level (feedback {ohm / 1e3:.3g} kOhm), or an op-amp with more "
         "unity-gain phase margin (--opamp)"
     )
 
