@@ -2,15 +2,15 @@
 
 The op-amp is the AC macro-model's transfer (``spice.ac_model``): ``A(f) = A0 / ((1 + j f A0 /
 GBW)(1 + j f / f2))`` behind its open-loop output impedance. The stage's network is solved for
-the voltage its junction returns when the op-amp's internal source is 1 V: the junction
-carries the input capacitance and every input resistance (its source end at AC ground: every
-source is a low-impedance op-amp output or a driven pin); each net the stage drives carries
-the inputs it feeds (their far ends at virtual grounds), and a tendon output carries the
-external load and ``CABLE_F``. A rectifier is solved with each diode conducting in turn: the
-conducting diode a short (its dynamic resistance is neglected), the other its junction
+the voltage its junction returns when the op-amp's internal source is 1 V: the junction carries
+the input capacitance and every input resistance (its source end at AC ground: every source is a
+low-impedance op-amp output or a driven pin); each net the stage drives carries the inputs it
+feeds (their far ends at virtual grounds), and a tendon output carries the external load and
+``CABLE_F`` (behind its isolation resistor, when it has one: the feedback resistor reads the
+pin, the capacitor the op-amp output). A rectifier is solved with each diode conducting in turn:
+the conducting diode a short (its dynamic resistance is neglected), the other its junction
 capacitance. This is what ``circuit.passes.compensation`` designs with; ``validation.stability``
-measures the same loops in ngspice.
-"""
+measures the same loops in ngspice."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from resolver_circuits.circuit.model import GROUND, Circuit, Part, Role, Stage
+from resolver_circuits.circuit.passes.isolation import isolation_ohm
 from resolver_circuits.parts.diodes import D1N4148
 from resolver_circuits.parts.types import AcFigures, OpAmpFamily
 
@@ -133,40 +134,69 @@ class _Network:
 
     junction: Admittance
     feedback: tuple[Admittance, ...]
+    """Each feedback resistor's admittance, with its capacitor's (``capacitors``) added."""
     loads: tuple[Admittance, ...]
     """Of the op-amp output (a summer's output net), then a rectifier's two branches."""
+    capacitors: tuple[Admittance, ...]
+    """Each feedback capacitor's admittance alone."""
 
 
-def _network(
-    circuit: Circuit, stage: Stage, ac: AcFigures, feedback_f: tuple[float, ...]
-) -> _Network:
-    w = 2j * np.pi * FREQUENCIES_HZ
-    g_junction = sum(
+@dataclass(frozen=True, slots=True)
+class Conductances:
+    """A stage's resistive network, computed once per stage and reused for every capacitor a
+    design tries: the junction's input conductance, each feedback group's, and the load of
+    each net it drives (a summer's output, a rectifier's op-amp output then its branches) with
+    whether that net is a cabled tendon output."""
+
+    junction_s: float
+    feedback_s: tuple[float, ...]
+    loads_s: tuple[float, ...]
+    cabled: tuple[bool, ...]
+
+
+def conductances(circuit: Circuit, stage: Stage) -> Conductances:
+    """The stage's ``Conductances`` (see ``_source_ohm`` for what drives each input)."""
+    junction = sum(
         1.0 / (_from_junction_ohm(tuple(circuit.part(d) for d in g)) + _source_ohm(circuit, net, g))
         for net, g in zip(stage.sources, stage.inputs, strict=True)
     )
-    feedback = tuple(
-        1.0 / sum(circuit.part(d).ohm for d in group) + w * c
-        for group, c in zip(stage.feedback, feedback_f, strict=True)
-    )
+    feedback = tuple(1.0 / sum(circuit.part(d).ohm for d in g) for g in stage.feedback)
     nets = stage.outputs if stage.role is Role.NODE else stage.outputs[:1]
-    pins = circuit.interface.output_names
-    loads = tuple(_net_load_s(circuit, n) + w * (CABLE_F if n in pins else 0.0) for n in nets)
-    return _Network(g_junction + w * (ac.input_cm_f + ac.input_diff_f), feedback, loads)
+    pins = set(circuit.interface.output_names)
+    loads = tuple(_net_load_s(circuit, n) for n in nets)
+    return Conductances(junction, feedback, loads, tuple(n in pins for n in nets))
+
+
+def _network(base: Conductances, ac: AcFigures, feedback_f: tuple[float, ...]) -> _Network:
+    w = 2j * np.pi * FREQUENCIES_HZ
+    capacitors = tuple(w * c for c in feedback_f)
+    feedback = tuple(g + y_c for g, y_c in zip(base.feedback_s, capacitors, strict=True))
+    loads = tuple(
+        g + w * (CABLE_F if cabled else 0.0)
+        for g, cabled in zip(base.loads_s, base.cabled, strict=True)
+    )
+    junction = base.junction_s + w * (ac.input_cm_f + ac.input_diff_f)
+    return _Network(junction, feedback, loads, capacitors)
 
 
 def stage_loops(
-    circuit: Circuit, stage: Stage, family: OpAmpFamily, feedback_f: tuple[float, ...]
+    circuit: Circuit,
+    stage: Stage,
+    family: OpAmpFamily,
+    feedback_f: tuple[float, ...],
+    base: Conductances | None = None,
 ) -> tuple[LoopResponse, ...]:
     """The stage's loop gain with capacitors ``feedback_f`` across its feedback groups (one
     per group, 0 for none): one response for a summer or a buffer, one per conducting diode
-    for a rectifier (branch order)."""
+    for a rectifier (branch order). ``base``: the stage's ``conductances``, if already known."""
     ac, f = _ac(family), FREQUENCIES_HZ
-    net = _network(circuit, stage, ac, feedback_f)
+    net = _network(base or conductances(circuit, stage), ac, feedback_f)
     a, fb, loads, junction = open_loop(family, f), net.feedback, net.loads, net.junction
     if stage.role is Role.BUFFER:  # a follower: its junction is its output
         follows = _series_input(circuit, stage, ac, f)
         return (LoopResponse(f, a * follows * _solve(ac.output_ohm, [[loads[0] + junction]])),)
+    if stage.isolation:
+        return (LoopResponse(f, a * _solve(ac.output_ohm, _isolated_rows(circuit, stage, net))),)
     if stage.role is not Role.NODE:
         rows = [[loads[0] + fb[0], -fb[0]], [-fb[0], junction + fb[0]]]
         return (LoopResponse(f, a * _solve(ac.output_ohm, rows)),)
@@ -181,6 +211,19 @@ def stage_loops(
         ]
         found.append(LoopResponse(f, a * _solve(ac.output_ohm, rows)))
     return tuple(found)
+
+
+def _isolated_rows(circuit: Circuit, stage: Stage, net: _Network) -> list[list[Admittance]]:
+    """A summer behind its isolation resistor (``Stage.isolation``): nodes op-amp output, pin,
+    junction; the feedback resistor reads the pin, its capacitor the op-amp output."""
+    g_iso = np.full(len(FREQUENCIES_HZ), 1.0 / isolation_ohm(circuit, stage), dtype=np.complex128)
+    y_c = net.capacitors[0] if net.capacitors else np.zeros_like(g_iso)
+    y_r = net.feedback[0] - y_c
+    return [
+        [g_iso + y_c, -g_iso, -y_c],
+        [-g_iso, net.loads[0] + g_iso + y_r, -y_r],
+        [-y_c, -y_r, net.junction + y_r + y_c],
+    ]
 
 
 def _series_input(
