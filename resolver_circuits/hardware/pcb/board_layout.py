@@ -9,7 +9,7 @@ from resolver_circuits.circuit.model import GROUND, VCC, VEE
 from resolver_circuits.hardware.assembly import Board
 from resolver_circuits.hardware.pcb.footprints import Box
 from resolver_circuits.hardware.pcb.groups import Edge, group_parts, nets_of
-from resolver_circuits.hardware.pcb.placement import Placed, bounds, place
+from resolver_circuits.hardware.pcb.placement import Placed, Spacing, bounds, place
 from resolver_circuits.hardware.pcb.routing import Routing, route_board
 from resolver_circuits.hardware.physical import physical_parts
 
@@ -67,14 +67,14 @@ def holes_of(outline: Box) -> tuple[tuple[float, float], ...]:
     )
 
 
-def layout_board(board: Board, layers: int = 2) -> Layout:
+def layout_board(board: Board, layers: int = 2, spread: float = 1.0) -> Layout:
     """Place and route a board (``board_of_build(..., extras=True)``).
 
     Raises:
         FootprintError: a part's footprint is not in KiCad's libraries.
     """
     parts = physical_parts(board)
-    placed = place(group_parts(board, parts))
+    placed = place(group_parts(board, parts), Spacing().scaled(spread))
     outline, placed = _outline(placed)
     holes = holes_of(outline)
     r = HOLE_DIAMETER_MM / 2

@@ -14,6 +14,9 @@ import math
 from dataclasses import dataclass
 from functools import cache
 
+import numpy as np
+import numpy.typing as npt
+
 from resolver_circuits.circuit.model import GROUND
 from resolver_circuits.hardware.pcb.footprints import Box, Footprint, load_footprint
 from resolver_circuits.hardware.pcb.groups import Edge, Group, nets_of
@@ -29,6 +32,24 @@ DECOUPLING_GAP_MM = 0.25
 GROUP_GAP_MM = 4.0
 """Between groups: a routing channel."""
 SEARCH_MM = 40.0
+
+
+@dataclass(frozen=True, slots=True)
+class Spacing:
+    """The gaps of one placement (mm): courtyard to courtyard inside a group, members to
+    their anchor, and between groups; ``scaled`` grows them all (a board that does not
+    route is placed again with more room)."""
+
+    gap_mm: float = GAP_MM
+    anchor_gap_mm: float = ANCHOR_GAP_MM
+    group_gap_mm: float = GROUP_GAP_MM
+
+    def scaled(self, factor: float) -> Spacing:
+        return Spacing(
+            _snap(self.gap_mm * factor),
+            _snap(self.anchor_gap_mm * factor),
+            _snap(self.group_gap_mm * factor),
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,18 +98,17 @@ def _free(box: Box, placed: list[Placed], gap_mm: float, anchor_gap_mm: float) -
 
 
 @cache
-def _offsets(side: float) -> tuple[tuple[int, int], ...]:
-    """Lattice offsets by distance (then by position, for a fixed order)."""
+def _offsets(side: float) -> npt.NDArray[np.float64]:
+    """Lattice offsets (i, j) by distance (then by position, for a fixed order); read-only."""
     steps = int(SEARCH_MM / LATTICE_MM)
-    return tuple(
-        (i, j)
-        for _, i, j in sorted(
-            (i * i + j * j, i, j)
-            for i in range(-steps, steps + 1)
-            for j in range(-steps, steps + 1)
-            if side == 0 or i * side >= 0
-        )
-    )
+    i, j = np.meshgrid(np.arange(-steps, steps + 1), np.arange(-steps, steps + 1), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    keep = (i * side >= 0) if side != 0 else np.ones(len(i), dtype=np.bool_)
+    i, j = i[keep], j[keep]
+    order = np.lexsort((j, i, i * i + j * j))
+    out = np.stack([i[order], j[order]], axis=1).astype(np.float64)
+    out.flags.writeable = False
+    return out
 
 
 def _spot(
@@ -99,27 +119,40 @@ def _spot(
     side: float,
 ) -> tuple[float, float]:
     """The free lattice position nearest ``target`` (courtyard centre), on the anchor's
-    board side when ``side`` is +1 (right of it) or -1 (left of it)."""
+    board side when ``side`` is +1 (right of it) or -1 (left of it); every candidate of the
+    search window tested at once."""
     c = fp.courtyard
-    cx, cy = (c.x0 + c.x1) / 2, (c.y0 + c.y1) / 2
-    ox, oy = _snap(target[0] - cx), _snap(target[1] - cy)
-    for i, j in _offsets(side):
-        x, y = ox + i * LATTICE_MM, oy + j * LATTICE_MM
-        if _free(c.moved(x, y), placed, *gaps):
-            return x, y
-    raise AssertionError("no free spot within the search window")
+    ox = _snap(target[0] - (c.x0 + c.x1) / 2)
+    oy = _snap(target[1] - (c.y0 + c.y1) / 2)
+    offsets = _offsets(side)
+    x = ox + offsets[:, 0] * LATTICE_MM
+    y = oy + offsets[:, 1] * LATTICE_MM
+    x0, y0, x1, y1 = c.x0 + x, c.y0 + y, c.x1 + x, c.y1 + y
+    free = np.ones(len(x), dtype=np.bool_)
+    for k, p in enumerate(placed):
+        g = gaps[1] if k == 0 else gaps[0]
+        q = p.courtyard
+        free &= ~((x0 - g < q.x1) & (q.x0 < x1 + g) & (y0 - g < q.y1) & (q.y0 < y1 + g))
+    if not free.any():
+        raise AssertionError("no free spot within the search window")
+    first = int(np.argmax(free))
+    return float(x[first]), float(y[first])
 
 
-def layout_group(group: Group, side: float = 0.0) -> list[Placed]:
+def layout_group(group: Group, side: float = 0.0, spacing: Spacing = Spacing()) -> list[Placed]:
     """A group around its anchor at the origin (the loose row: a row from the origin)."""
     if group.anchor is None:
-        return _row(group.members)
+        return _row(group.members, spacing.gap_mm)
     anchor = Placed(group.anchor, load_footprint(group.anchor.footprint), 0.0, 0.0)
     placed = [anchor]
     for part in group.members:
         fp = load_footprint(part.footprint)
         decoupling = part.purpose.startswith("decoupling")
-        gaps = (DECOUPLING_GAP_MM, DECOUPLING_GAP_MM) if decoupling else (GAP_MM, ANCHOR_GAP_MM)
+        gaps = (
+            (DECOUPLING_GAP_MM, DECOUPLING_GAP_MM)
+            if decoupling
+            else (spacing.gap_mm, spacing.anchor_gap_mm)
+        )
         target = _target(anchor, part)
         x, y = _spot(fp, target, placed, gaps, side)
         placed.append(_facing(Placed(part, fp, x, y), anchor, target, placed, gaps))
@@ -149,13 +182,13 @@ def _facing(
     return part
 
 
-def _row(parts: tuple[Physical, ...]) -> list[Placed]:
+def _row(parts: tuple[Physical, ...], gap_mm: float) -> list[Placed]:
     placed: list[Placed] = []
     x = 0.0
     for part in parts:
         fp = load_footprint(part.footprint)
         placed.append(Placed(part, fp, _snap(x - fp.courtyard.x0), 0.0))
-        x = placed[-1].courtyard.x1 + GAP_MM
+        x = placed[-1].courtyard.x1 + gap_mm
     return placed
 
 
@@ -171,7 +204,9 @@ def _moved(placed: list[Placed], dx_mm: float, dy_mm: float) -> list[Placed]:
     return [Placed(p.part, p.footprint, p.x_mm + dx, p.y_mm + dy, p.rotation_deg) for p in placed]
 
 
-def _stack(blocks: list[list[Placed]], x_mm: float, y_mm: float, right: bool) -> list[Placed]:
+def _stack(
+    blocks: list[list[Placed]], x_mm: float, y_mm: float, right: bool, gap_mm: float
+) -> list[Placed]:
     """Blocks one below the other from ``y_mm``, left-aligned at ``x_mm`` (right-aligned when
     ``right``)."""
     out: list[Placed] = []
@@ -180,44 +215,47 @@ def _stack(blocks: list[list[Placed]], x_mm: float, y_mm: float, right: bool) ->
         b = bounds(block)
         dx = (x_mm - b.x1) if right else (x_mm - b.x0)
         out += _moved(block, dx, y - b.y0)
-        y += b.height_mm + GROUP_GAP_MM
+        y += b.height_mm + gap_mm
     return out
 
 
-def _shelves(blocks: list[list[Placed]], x_mm: float, width_mm: float) -> list[Placed]:
+def _shelves(
+    blocks: list[list[Placed]], x_mm: float, width_mm: float, gap_mm: float
+) -> list[Placed]:
     """Blocks in rows of at most ``width_mm`` (shelf packing), from (x_mm, 0)."""
     out: list[Placed] = []
     x, y, row_h = x_mm, 0.0, 0.0
     for block in blocks:
         b = bounds(block)
         if x > x_mm and x + b.width_mm > x_mm + width_mm:
-            x, y, row_h = x_mm, y + row_h + GROUP_GAP_MM, 0.0
+            x, y, row_h = x_mm, y + row_h + gap_mm, 0.0
         out += _moved(block, x - b.x0, y - b.y0)
-        x += b.width_mm + GROUP_GAP_MM
+        x += b.width_mm + gap_mm
         row_h = max(row_h, b.height_mm)
     return out
 
 
-def place(groups: tuple[Group, ...]) -> list[Placed]:
+def place(groups: tuple[Group, ...], spacing: Spacing = Spacing()) -> list[Placed]:
     """Every part of the board, placed; the content's top-left courtyard corner near (0, 0)."""
     by_edge = {e: [g for g in groups if g.edge is e and (g.anchor or g.members)] for e in Edge}
-    left = [layout_group(g, +1.0) for g in (*by_edge[Edge.POWER], *by_edge[Edge.INPUT])]
-    right = [layout_group(g, -1.0) for g in by_edge[Edge.OUTPUT]]
-    middle = [layout_group(g) for g in by_edge[Edge.MIDDLE]]
-    placed = _stack(left, 0.0, 0.0, right=False)
-    x = (bounds(placed).x1 if placed else 0.0) + GROUP_GAP_MM * 2
+    left = [layout_group(g, +1.0, spacing) for g in (*by_edge[Edge.POWER], *by_edge[Edge.INPUT])]
+    right = [layout_group(g, -1.0, spacing) for g in by_edge[Edge.OUTPUT]]
+    middle = [layout_group(g, 0.0, spacing) for g in by_edge[Edge.MIDDLE]]
+    gap = spacing.group_gap_mm
+    placed = _stack(left, 0.0, 0.0, False, gap)
+    x = (bounds(placed).x1 if placed else 0.0) + gap * 2
     area = sum(bounds(b).width_mm * bounds(b).height_mm for b in middle) if middle else 1.0
     width = max(math.sqrt(area) * 1.3, max((bounds(b).width_mm for b in middle), default=1.0))
-    placed += _shelves(middle, x, width)
-    x = bounds(placed).x1 + GROUP_GAP_MM * 2
+    placed += _shelves(middle, x, width, gap)
+    x = bounds(placed).x1 + gap * 2
     for block in right:
-        x = max(x, bounds(placed).x1 + GROUP_GAP_MM * 2 + bounds(block).width_mm)
-    placed += _stack(right, x, 0.0, right=True)
-    loose = [layout_group(g) for g in by_edge[Edge.LOOSE]]
+        x = max(x, bounds(placed).x1 + gap * 2 + bounds(block).width_mm)
+    placed += _stack(right, x, 0.0, True, gap)
+    loose = [layout_group(g, 0.0, spacing) for g in by_edge[Edge.LOOSE]]
     if loose:
         placed += _moved(
             loose[0],
             0.0 - bounds(loose[0]).x0 + x / 4,
-            bounds(placed).y1 + GROUP_GAP_MM - bounds(loose[0]).y0,
+            bounds(placed).y1 + gap - bounds(loose[0]).y0,
         )
     return placed

@@ -1,35 +1,44 @@
-"""Rip-up and reroute (pure): a connection that finds no path looks for the nets whose
-tracks stand in its way (a search that may cross them at a price), takes them up, routes
-itself, and queues them again; each net is taken up at most ``MAX_RIPS`` times."""
+"""Rip-up and reroute with a congestion history (pure).
+
+A connection that finds no path looks for the nets whose tracks stand in its way (a search
+that may cross them at a price), takes them up, routes itself, and queues them again. The
+cells where it had to cross them get dearer for every later search (the history costs of
+PathFinder's negotiated congestion), so the nets that fought for a channel spread out over
+the rounds instead of trading places. Each net is taken up at most ``MAX_RIPS`` times.
+"""
 
 from __future__ import annotations
 
 from collections import Counter, deque
 
 from resolver_circuits.hardware.pcb.route_grid import FREE, Grid
-from resolver_circuits.hardware.pcb.router import NetJob, Route, _Search, route_net
+from resolver_circuits.hardware.pcb.router import NetJob, Route, State, _Search, route_net
 
-MAX_RIPS = 5
+MAX_RIPS = 12
+HISTORY_STEP = 3.0
+"""What one fight adds to a cell's cost (a step costs 1 on top, 2 on the bottom)."""
 
 
-def blockers(grid: Grid, job: NetJob) -> set[int]:
-    """The nets whose tracks the job's cheapest crossing paths run through."""
+def blockers(grid: Grid, job: NetJob) -> tuple[set[int], list[State]]:
+    """The nets whose tracks the job's cheapest crossing paths run through, and the cells
+    where they cross."""
     search = _Search(grid, job.net, False, soft=True)
     tree = set(job.pads[0])
     found: set[int] = set()
+    crossed: list[State] = []
     for pad in job.pads[1:]:
         if tree & pad:
             continue
         path = search.find(tree, pad)
         if path is None:
             continue
-        found |= {
-            grid.owner[layer][index]
-            for layer, index in path
-            if grid.owner[layer][index] not in (FREE, job.net)
-        }
+        for layer, index in path:
+            owner = int(grid.owner[layer, index])
+            if owner not in (FREE, job.net):
+                found.add(owner)
+                crossed.append((layer, index))
         tree |= set(path) | pad
-    return {n for n in found if n >= 0}
+    return {n for n in found if n >= 0}, crossed
 
 
 def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]]:
@@ -50,17 +59,8 @@ def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]
                 failed[-1 - job.net] = job
             continue
         if missed:
-            victims = {
-                v for v in blockers(grid, job) if rips[v] < MAX_RIPS and v in routes and v in by_net
-            }
-            if victims:
-                grid.unroute(job.net)
-                for v in sorted(victims):
-                    grid.unroute(v)
-                    del routes[v]
-                    rips[v] += 1
-                route, missed = route_net(grid, job)
-                queue.extend(by_net[v] for v in sorted(victims))
+            route, missed, victims = _rip(grid, job, route, routes, rips, by_net)
+            queue.extend(by_net[v] for v in victims)
         routes[job.net] = route
         if missed:
             failed[job.net] = job
@@ -68,3 +68,28 @@ def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]
             failed.pop(job.net, None)
     ordered = [routes[n] for n in sorted(routes)] + extra
     return ordered, [failed[n] for n in sorted(failed)]
+
+
+def _rip(
+    grid: Grid,
+    job: NetJob,
+    route: Route,
+    routes: dict[int, Route],
+    rips: Counter[int],
+    by_net: dict[int, NetJob],
+) -> tuple[Route, int, list[int]]:
+    """The job routed again after its blockers are taken up (and its crossings made dearer);
+    returns its route, the pads it still misses and the nets taken up (to queue again)."""
+    found, crossed = blockers(grid, job)
+    for layer, index in crossed:
+        grid.history[layer, index] += HISTORY_STEP
+    victims = sorted(v for v in found if rips[v] < MAX_RIPS and v in routes and v in by_net)
+    if not victims:
+        return route, 1, []
+    grid.unroute(job.net)
+    for v in victims:
+        grid.unroute(v)
+        del routes[v]
+        rips[v] += 1
+    route, missed = route_net(grid, job)
+    return route, missed, victims

@@ -1,7 +1,11 @@
 """A grid maze router (pure): A* over the two outer layers of a ``Grid``, net by net, each
 multi-pad net grown as a tree from its first pad; a power connection that finds no room for
-a wide track is routed narrow. Nets that fail are moved to the front and the board routed
-again (``PASSES`` times), and the pass with the fewest failures is kept.
+a wide track is routed narrow.
+
+Each search first turns the grid into its net's cost map with whole-array numpy operations
+(what entering each (layer, cell) costs, infinite where another net's copper is, plus the
+grid's congestion history) and the cells where it may drop a via; the A* itself then only
+reads two flat tables. States are flat integers ``layer * cells + index``.
 
 Cells a track may use are never within two cells of the grid's border (the border cells
 are blocked), so neighbour offsets need no bounds checks.
@@ -11,21 +15,28 @@ from __future__ import annotations
 
 import heapq
 import itertools
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from resolver_circuits.hardware.pcb.route_grid import BLOCKED, FREE, LAYERS, Grid
+import numpy as np
+from scipy import ndimage
+
+from resolver_circuits.hardware.pcb.route_grid import (
+    BLOCKED,
+    FREE,
+    LAYERS,
+    VIA_REACH,
+    Bools,
+    Grid,
+)
 
 VIA_COST = 12
 BOTTOM_COST = 2
 """Bottom-layer steps cost more: the bottom is the ground plane."""
 GREED = 1.5
 """Weight of the A* heuristic (> 1: faster, paths a little longer than the shortest)."""
-PASSES = 1
 SOFT_COST = 30
 """What crossing another net's track costs the blocker search."""
-MAX_EXPANSIONS = 80_000
-"""A search that expands more cells than this gives up (the connection is left over)."""
+INF = float("inf")
 
 State = tuple[int, int]
 """(layer, cell index)."""
@@ -54,144 +65,169 @@ class Route:
     paths: tuple[tuple[tuple[State, ...], bool], ...]
 
 
+def _shifted(mask: Bools, offset: int) -> Bools:
+    """``out[..., i] = mask[..., i + offset]`` (wrapping: only border cells wrap, blocked)."""
+    return np.roll(mask, -offset, axis=-1)
+
+
+def _box(targets: frozenset[State], nx: int) -> tuple[int, int, int, int]:
+    xs, ys = [i % nx for _, i in targets], [i // nx for _, i in targets]
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def _h(box: tuple[int, int, int, int] | None, i: int, nx: int) -> float:
+    """Weighted steps from cell ``i`` to the targets' bounding box (0 for the plane search)."""
+    if box is None:
+        return 0.0
+    iy, ix = divmod(i, nx)
+    x0, x1, y0, y1 = box
+    dx = x0 - ix if ix < x0 else (ix - x1 if ix > x1 else 0)
+    dy = y0 - iy if iy < y0 else (iy - y1 if iy > y1 else 0)
+    return GREED * (dx + dy)
+
+
 class _Search:
-    """The A* of one net on one grid (the grid's owners change between nets)."""
+    """The A* of one net on the grid as it is now (a new search after every change)."""
 
     def __init__(self, grid: Grid, net: int, wide: bool, soft: bool = False) -> None:
-        self.grid, self.net, self.wide, self.soft = grid, net, wide, soft
+        self.grid, self.net, self.wide = grid, net, wide
         n = grid.nx
+        self.cells = grid.cells
         self.steps = (-1, 1, -n, n)
-        self.via_near = tuple(dy * n + dx for dy in range(-2, 3) for dx in range(-2, 3))
-        self.block3 = tuple(dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1))
+        own = grid.owner
+        mine = (own == FREE) | (own == net)
+        ok = mine
+        if wide:
+            loose = mine | (own == BLOCKED)
+            ok = mine & ((grid.wide == FREE) | (grid.wide == net))
+            for s in self.steps:
+                ok &= _shifted(loose, s)
+        self.via = bytearray(self._vias(mine).tobytes())
+        step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
+        cost = np.where(ok, step, INF)
+        if soft:
+            crossable = ~mine & ((grid.base == FREE) | (grid.base == net)) & (own >= 0)
+            cost = np.where(crossable, step + SOFT_COST, cost)
+        self.cost: list[float] = cost.ravel().tolist()
+        self.usable = ok
+        self.passable = cost < INF
+        self.via_mask = np.frombuffer(self.via, dtype=np.bool_)
+        self.labels: np.ndarray | None = None
 
-    def usable(self, layer: int, index: int) -> bool:
-        row = self.grid.owner[layer]
-        o = row[index]
-        if o != FREE and o != self.net:
-            return False
-        if not self.wide:
-            return True
-        w = self.grid.wide[layer][index]
-        if w != FREE and w != self.net:
-            return False
-        return all(row[index + s] in (FREE, BLOCKED, self.net) for s in self.steps)
+    def _components(self) -> np.ndarray:
+        """Connected components of the passable states, by flat state (front, then back): a
+        middle sheet of the via cells joins the two layers where a via may go."""
+        if self.labels is None:
+            ny, nx = self.grid.ny, self.grid.nx
+            stack = np.stack([self.passable[0], self.via_mask, self.passable[1]])
+            labels, _ = ndimage.label(stack.reshape(3, ny, nx))
+            self.labels = labels.reshape(3, -1)[[0, 2]].ravel()
+        return self.labels
 
-    def via_ok(self, index: int) -> bool:
-        grid = self.grid
-        if index in grid.interior[0] or index in grid.interior[1]:
-            return False
-        if any(index + k in grid.vias for k in self.via_near):
-            return False
-        return all(
-            grid.owner[layer][index + k] in (FREE, self.net)
-            for layer in range(LAYERS)
-            for k in self.block3
-        )
-
-    def heuristic(self, targets: frozenset[State] | None) -> Callable[[int], float]:
-        """Steps to the targets' bounding box, weighted (0 for the plane search)."""
+    def reachable(self, sources: set[State], targets: frozenset[State] | None) -> bool:
+        """Whether any path joins the sources to the targets (to a via when None)."""
+        labels = self._components()
+        cells = self.cells
+        mine = {int(labels[layer * cells + i]) for layer, i in sources} - {0}
         if targets is None:
-            return lambda index: 0.0
+            back = labels[cells:][self.via_mask]
+            return bool(mine & set(np.unique(back).tolist()))
+        return bool(mine & {int(labels[layer * cells + i]) for layer, i in targets})
+
+    def _vias(self, mine: Bools) -> Bools:
+        """Cells where this net may drop a via: its 3 x 3 block free (or its own) on both
+        layers, no pad copper there, no other via within reach."""
+        both = mine[0] & mine[1]
         n = self.grid.nx
-        xs = [t[1] % n for t in targets]
-        ys = [t[1] // n for t in targets]
-        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
-
-        def h(index: int) -> float:
-            iy, ix = divmod(index, n)
-            return GREED * (max(x0 - ix, ix - x1, 0) + max(y0 - iy, iy - y1, 0))
-
-        return h
+        out = both.copy()
+        for dy, dx in itertools.product((-1, 0, 1), repeat=2):
+            out &= _shifted(both, dy * n + dx)
+        return out & ~self.grid.interior.any(axis=0) & (self.grid.via_near == 0)
 
     def find(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
         """The cheapest path from any source to any target (to the bottom layer through a
-        via when ``targets`` is None), or None."""
-        h = self.heuristic(targets)
-        cost: dict[State, float] = {}
-        came: dict[State, State | None] = {}
-        heap: list[tuple[float, float, State]] = []
-        for s in sorted(sources):
-            cost[s], came[s] = 0.0, None
-            heapq.heappush(heap, (h(s[1]), 0.0, s))
-        expanded = 0
-        while heap and expanded < MAX_EXPANSIONS:
-            _, g, state = heapq.heappop(heap)
-            if g != cost[state]:
+        via when ``targets`` is None), or None (at once when none can exist)."""
+        if not self.reachable(sources, targets):
+            return None
+        cells, nx, cost, via = self.cells, self.grid.nx, self.cost, self.via
+        box = _box(targets, nx) if targets is not None else None
+        goal = None if targets is None else {layer * cells + i for layer, i in targets}
+        best = [INF] * (LAYERS * cells)
+        came: dict[int, int] = {}
+        heap: list[tuple[float, float, int]] = []
+        for layer, i in sorted(sources):
+            s = layer * cells + i
+            best[s], came[s] = 0.0, -1
+            heapq.heappush(heap, (_h(box, i, nx), 0.0, s))
+        while heap:
+            _, g, s = heapq.heappop(heap)
+            if g != best[s]:
                 continue
-            expanded += 1
-            if (state[0] == LAYERS - 1) if targets is None else (state in targets):
-                return self.trace(came, state)
-            for nxt, step in self.moves(state):
-                ng = g + step
-                if ng < cost.get(nxt, 1e18):
-                    cost[nxt], came[nxt] = ng, state
-                    heapq.heappush(heap, (ng + h(nxt[1]), ng, nxt))
+            if (s >= cells) if goal is None else (s in goal):
+                return self._trace(came, s)
+            i = s if s < cells else s - cells
+            for t in (
+                s - 1,
+                s + 1,
+                s - nx,
+                s + nx,
+                (i + cells if s < cells else i) if via[i] else -1,
+            ):
+                if t < 0 or (c := cost[t]) == INF:
+                    continue
+                ng = g + c + (VIA_COST if t % cells == i else 0.0)
+                if ng < best[t]:
+                    best[t], came[t] = ng, s
+                    heapq.heappush(heap, (ng + _h(box, t % cells, nx), ng, t))
         return None
 
-    def moves(self, state: State) -> list[tuple[State, float]]:
-        layer, index = state
-        step = BOTTOM_COST if layer == LAYERS - 1 else 1
-        if self.soft:
-            return self.soft_moves(layer, index, step)
-        out: list[tuple[State, float]] = [
-            ((layer, index + s), step) for s in self.steps if self.usable(layer, index + s)
-        ]
-        other = LAYERS - 1 - layer
-        if self.usable(other, index) and self.via_ok(index):
-            out.append(((other, index), VIA_COST))
-        return out
-
-    def soft_moves(self, layer: int, index: int, step: float) -> list[tuple[State, float]]:
-        """Moves of the blocker search: other nets' tracks are passable at a price."""
-        out: list[tuple[State, float]] = []
-        for layer_to, k, extra in (
-            *((layer, index + s, step) for s in self.steps),
-            (LAYERS - 1 - layer, index, VIA_COST),
-        ):
-            if k == index and not self.via_ok(index):
-                continue
-            o, b = self.grid.owner[layer_to][k], self.grid.base[layer_to][k]
-            if o in (FREE, self.net):
-                out.append(((layer_to, k), extra))
-            elif b in (FREE, self.net) and o >= 0:
-                out.append(((layer_to, k), extra + SOFT_COST))
-        return out
-
-    @staticmethod
-    def trace(came: dict[State, State | None], end: State) -> list[State]:
+    def _trace(self, came: dict[int, int], end: int) -> list[State]:
         path = [end]
-        while (prev := came[path[-1]]) is not None:
+        while (prev := came[path[-1]]) >= 0:
             path.append(prev)
-        return path[::-1]
+        return [divmod(s, self.cells) for s in reversed(path)]
 
     def commit(self, path: list[State]) -> None:
-        """Mark a path's cells, a wide path's halo and each via's block as this net's."""
-        grid, net = self.grid, self.net
+        """Mark a path's cells, a wide path's halo and each via's block as this net's (the
+        search stays valid for the net's next connection: only its via cells shrink)."""
+        grid, net, n = self.grid, self.net, self.grid.nx
+        block3 = [dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+        r = VIA_REACH
         for (la, a), (lb, _) in itertools.pairwise(path):
             if la != lb:
-                grid.vias.add(a)
-                grid.net_vias.setdefault(net, set()).add(a)
+                grid.add_via(a, net)
+                for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
+                    self.via[a + dy * n + dx] = 0
+                self.labels = None
                 for layer in range(LAYERS):
-                    for k in self.block3:
+                    for k in block3:
                         grid.take(layer, a + k, net)
         for layer, index in path:
             grid.take(layer, index, net)
             if self.wide:
                 for s in self.steps:
-                    if grid.owner[layer][index + s] == FREE:
+                    if grid.owner[layer, index + s] == FREE:
                         grid.take(layer, index + s, net)
 
 
 def _connect(
-    grid: Grid, job: NetJob, sources: set[State], targets: frozenset[State] | None
+    grid: Grid,
+    job: NetJob,
+    sources: set[State],
+    targets: frozenset[State] | None,
+    searches: dict[bool, _Search],
 ) -> tuple[list[State], bool] | None:
-    """One connection, wide when the job is and there is room, else narrow; committed."""
+    """One connection, wide when the job is and there is room, else narrow; committed.
+    ``searches`` keeps the job's searches between its connections (by width)."""
     for wide in (True, False) if job.wide else (False,):
-        search = _Search(grid, job.net, wide)
-        starts = {s for s in sources if search.usable(*s)} if wide else sources
+        search = searches.get(wide) or _Search(grid, job.net, wide)
+        searches[wide] = search
+        starts = {s for s in sources if search.usable[s]} if wide else sources
         path = search.find(starts, targets) if starts else None
         if path is not None:
             search.commit(path)
+            for other in [k for k in searches if k != wide]:
+                del searches[other]
             return path, wide
     return None
 
@@ -199,30 +235,39 @@ def _connect(
 def route_net(grid: Grid, job: NetJob) -> tuple[Route, int]:
     """One net on the grid (committed as it goes): the route and how many of its pads it
     could not reach (for a plane net, pads left without a via)."""
+    if job.plane:
+        return _route_plane(grid, job)
     paths: list[tuple[tuple[State, ...], bool]] = []
     missed = 0
-    if job.plane:
-        for pad in job.pads:
-            if any(layer == LAYERS - 1 for layer, _ in pad):
-                continue
-            found = _connect(grid, job, set(pad), None)
-            if found is None:
-                others = frozenset().union(*(p for p in job.pads if p is not pad))
-                found = _connect(grid, job, set(pad), others)
-            if found is None:
-                missed += 1
-            else:
-                paths.append((tuple(found[0]), found[1]))
-        return Route(job.net, tuple(paths)), missed
+    searches: dict[bool, _Search] = {}
     tree = set(job.pads[0])
     for pad in job.pads[1:]:
         if tree & pad:
             tree |= pad
             continue
-        found = _connect(grid, job, tree, pad)
+        found = _connect(grid, job, tree, pad, searches)
         if found is None:
             missed += 1
             continue
         paths.append((tuple(found[0]), found[1]))
         tree |= set(found[0]) | pad
+    return Route(job.net, tuple(paths)), missed
+
+
+def _route_plane(grid: Grid, job: NetJob) -> tuple[Route, int]:
+    """A via from each front-only pad of the plane net, else a track to another of its pads."""
+    paths: list[tuple[tuple[State, ...], bool]] = []
+    missed = 0
+    searches: dict[bool, _Search] = {}
+    for pad in job.pads:
+        if any(layer == LAYERS - 1 for layer, _ in pad):
+            continue
+        found = _connect(grid, job, set(pad), None, searches)
+        if found is None:
+            others = frozenset().union(*(p for p in job.pads if p is not pad))
+            found = _connect(grid, job, set(pad), others, searches)
+        if found is None:
+            missed += 1
+        else:
+            paths.append((tuple(found[0]), found[1]))
     return Route(job.net, tuple(paths)), missed

@@ -16,7 +16,7 @@ from resolver_circuits.hardware.pcb.route_grid import (
     TRACK_MM,
     Grid,
 )
-from resolver_circuits.hardware.pcb.router import PASSES, NetJob, Route
+from resolver_circuits.hardware.pcb.router import NetJob, Route
 
 HOLE_KEEP_MM = 0.8
 
@@ -114,19 +114,9 @@ def route_board(
     ``plane`` net's pads get vias into the bottom ground zone instead of tracks."""
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
-    order: list[NetJob] | None = None
-    best: tuple[list[Route], list[NetJob], Grid] | None = None
-    for _ in range(PASSES):
-        grid = _grid(outline, placed, list(holes), ids)
-        jobs = order or _jobs(grid, placed, ids, power, plane)
-        routes, failed = route_all(grid, jobs)
-        if best is None or len(failed) < len(best[1]):
-            best = (routes, failed, grid)
-        if not failed:
-            break
-        order = failed + [j for j in jobs if j not in failed]
-    assert best is not None
-    return _tracks(best[0], best[1], best[2], names)
+    grid = _grid(outline, placed, list(holes), ids)
+    routes, failed = route_all(grid, _jobs(grid, placed, ids, power, plane))
+    return _tracks(routes, failed, grid, names)
 
 
 def _tracks(routes: list[Route], failed: list[NetJob], grid: Grid, names: list[str]) -> Routing:
