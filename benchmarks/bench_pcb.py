@@ -2,15 +2,16 @@
 
 Boards: the four built-ins, seeded random routings for n = 2..8 (``core.samples``, seed 0,
 5 N at each t_j as ``tests/conftest.py`` ``sample_spec``) and the 16-joint hand of four
-4-joint moment-arm fingers (``tests/test_lowering.py``). Each is built with the default
-lowering and TL07x options (no Monte Carlo), then ``hardware.pcb.pcb_files.pcb_of``; the
-table gives parts, board size, routing time (pure Python), KiCad time (zone fill, DRC, plots),
+4-joint moment-arm fingers (``tests/test_lowering.py``). Each is built as ``build NAME --pcb --grade
+TL074C`` builds it (inputs buffered, the grade forced, no Monte Carlo), then ``hardware.pcb.pcb_files.pcb_of``; the
+table gives parts, board size, the factor of the placement gaps the first complete
+routing needed (``board_layout.SPREADS``), routing time (pure Python), KiCad time (zone fill, DRC, plots),
 nets left unrouted, KiCad's DRC errors and unconnected items.
 
 The baseline in the same run is the build alone (``circuit.compile.build`` plus the KiCad
 netlist/schematic writers: ``drawing_files``), so the ratio says what ``--pcb`` adds.
 
-Run: ``PYTHONPATH=. .venv/bin/python benchmarks/bench_pcb.py`` (``--only fully-coupled``,
+Run: ``PYTHONPATH=. .venv/bin/python benchmarks/bench_pcb.py`` (``--only fully-coupled one-dof``,
 ``--skip-hand``, ``--layers 4``).
 """
 
@@ -22,6 +23,7 @@ import time
 import numpy as np
 
 from resolver_circuits.circuit.compile import build
+from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.core.samples import seeded_structure
 from resolver_circuits.core.structure import Structure
 from resolver_circuits.errors import ResolverCircuitsError
@@ -57,9 +59,15 @@ def cases(skip_hand: bool) -> list[tuple[str, Spec]]:
     return out
 
 
+def board_options(spec: Spec) -> CircuitOptions:
+    """The options ``build --pcb --grade TL074C`` builds with: inputs buffered (``--board``),
+    the grade forced (no part choice by Monte Carlo)."""
+    return spec.circuit.overridden(input_buffers=True, opamp="tl07x", opamp_grade="TL074C")
+
+
 def measure(name: str, spec: Spec, layers: int) -> str:
     t0 = time.perf_counter()
-    board = board_of_build(build(spec), extras=True)
+    board = board_of_build(build(spec, options=board_options(spec)), extras=True)
     drawing_files(board)
     t1 = time.perf_counter()
     layout = layout_board(board, layers)
@@ -68,7 +76,8 @@ def measure(name: str, spec: Spec, layers: int) -> str:
     t3 = time.perf_counter()
     o = layout.outline
     return (
-        f"| {name} | {len(layout.placed)} | {o.width_mm:g} x {o.height_mm:g} | {t1 - t0:.1f} | "
+        f"| {name} | {len(layout.placed)} | {o.width_mm:g} x {o.height_mm:g} | "
+        f"{layout.spread:g} | {t1 - t0:.1f} | "
         f"{t2 - t1:.1f} | {t3 - t2:.1f} | {(t3 - t1) / (t1 - t0):.1f} | "
         f"{len(layout.routing.unrouted)} | {checked.drc_errors} | {checked.unconnected} |"
     )
@@ -76,17 +85,17 @@ def measure(name: str, spec: Spec, layers: int) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", help="one case by name")
+    parser.add_argument("--only", nargs="*", help="cases by name (default: all)")
     parser.add_argument("--skip-hand", action="store_true")
     parser.add_argument("--layers", type=int, default=2, choices=(2, 4))
     args = parser.parse_args()
     print(
-        "| board | parts | mm | build s (baseline) | place+route s | KiCad s | pcb / build | "
-        "unrouted nets | DRC errors | unconnected |"
+        "| board | parts | mm | gaps x | build s (baseline) | place+route s | KiCad s | "
+        "pcb / build | unrouted nets | DRC errors | unconnected |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, spec in cases(args.skip_hand):
-        if args.only and name != args.only:
+        if args.only and name not in args.only:
             continue
         try:
             print(measure(name, spec, args.layers), flush=True)

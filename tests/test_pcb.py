@@ -20,6 +20,7 @@ from resolver_circuits.hardware.assembly import Board, board_of_build
 from resolver_circuits.hardware.pcb import pcbnew_edge
 from resolver_circuits.hardware.pcb.footprints import load_footprint, parse_footprint
 from resolver_circuits.hardware.pcb.groups import group_parts
+from resolver_circuits.hardware.pcb.pcb_files import pcb_of
 from resolver_circuits.hardware.pcb.placement import Placed, place
 from resolver_circuits.hardware.physical import physical_parts, power_pins
 from tests.test_kicad import _groups, _spice_pins
@@ -28,9 +29,10 @@ DECOUPLING_MM = 3.0
 
 
 def _board(name: str) -> Board:
-    """The board ``build --pcb`` lays out: its inputs buffered, as ``--board`` makes them."""
+    """The board ``build NAME --pcb --grade TL074C`` lays out: its inputs buffered, as
+    ``--board`` makes them, and the forced grade."""
     spec = builtin(name)
-    options = spec.circuit.overridden(input_buffers=True)
+    options = spec.circuit.overridden(input_buffers=True, opamp="tl07x", opamp_grade="TL074C")
     return board_of_build(build(spec, options=options), extras=True)
 
 
@@ -113,16 +115,20 @@ def test_stable_uuids_number_uuids_in_order() -> None:
     assert pcbnew_edge.stable_uuids(a) != a
 
 
+BOARD = "one-dof"
+"""The smallest built-in: the KiCad tests build it once (module fixture); the sweep over the
+built-ins, random structures n = 2..8 and the hand is ``benchmarks/bench_pcb.py``."""
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("pcb")
-    code = main(["build", "fully-coupled", "-o", str(out), "--pcb", "--grade", "TL074C"])
-    assert code in (0, 3)  # 3: nets left unrouted, the placed board still written
+    assert main(["build", BOARD, "-o", str(out), "--pcb", "--grade", "TL074C"]) == 0
     return out
 
 
 def _report(out: Path) -> str:
-    return (out / "fully-coupled-drc.rpt").read_text()
+    return (out / f"{BOARD}-drc.rpt").read_text()
 
 
 def _error_kinds(report: str) -> set[str]:
@@ -135,16 +141,20 @@ def _error_kinds(report: str) -> set[str]:
     }
 
 
+def _unconnected(report: str) -> int:
+    found = re.search(r"\*\* Found (\d+) unconnected pads \*\*", report)
+    assert found is not None, "KiCad's report has no unconnected count"
+    return int(found.group(1))
+
+
 @pytest.mark.slow
 @pytest.mark.pcb
-def test_kicad_drc_finds_no_violation_but_the_unrouted_connections(built: Path) -> None:
-    """The router never breaks a rule (clearance, shorts, width, holes): what KiCad reports as an
-    error is only a connection the router left, and exactly those the command counted. (It does
-    not yet route every board with the interface parts: issue 18 stays open for that.)"""
+def test_kicad_drc_finds_no_error_and_nothing_unconnected(built: Path) -> None:
+    """Fully routed and clean in KiCad's own DRC: no violation, no unconnected item."""
     report = _report(built)
-    assert _error_kinds(report) <= {"[unconnected_items]"}
-    unconnected = int(re.search(r"\*\* Found (\d+) unconnected pads \*\*", report).group(1))
-    assert report.count("Severity: error") == unconnected
+    assert _error_kinds(report) == set(), _error_kinds(report)
+    assert report.count("Severity: error") == 0
+    assert _unconnected(report) == 0
 
 
 def _pcb_pads(path: Path) -> dict[tuple[str, str], str]:
@@ -162,9 +172,9 @@ def _pcb_pads(path: Path) -> dict[tuple[str, str], str]:
 @pytest.mark.slow
 @pytest.mark.pcb
 def test_board_nets_equal_the_spice_netlists(built: Path) -> None:
-    board = _board("fully-coupled")
+    board = _board(BOARD)
     _, spice = _spice_pins(board.circuit)
-    pads = _pcb_pads(built / "fully-coupled.kicad_pcb")
+    pads = _pcb_pads(built / f"{BOARD}.kicad_pcb")
     on_board = {key: net for key, net in pads.items() if key in spice}
     assert set(on_board) == set(spice)
     board_groups = {frozenset(g) for g in _groups(on_board).values()}
@@ -179,15 +189,15 @@ def test_gerbers_read_back_with_the_outline_and_two_copper_layers(built: Path) -
     from gerbonara.utils import MM
 
     folder = built / "fab"
-    with zipfile.ZipFile(io.BytesIO((built / "fully-coupled-fab.zip").read_bytes())) as z:
+    with zipfile.ZipFile(io.BytesIO((built / f"{BOARD}-fab.zip").read_bytes())) as z:
         z.extractall(folder)
         names = set(z.namelist())
-    assert {"README.md", "bom.csv", "fully-coupled-pos.csv", "fully-coupled-PTH.drl"} <= names
+    assert {"README.md", "bom.csv", f"{BOARD}-pos.csv", f"{BOARD}-PTH.drl"} <= names
     stack = LayerStack.open(folder)
     layers = set(stack.graphic_layers)
     assert {("top", "copper"), ("bottom", "copper"), ("mechanical", "outline")} <= layers
     assert not any(side.startswith("inner") for side, _ in layers)
-    (bx0, by0), (bx1, by1) = GerberFile.open(folder / "fully-coupled-Edge_Cuts.gbr").bounding_box(
+    (bx0, by0), (bx1, by1) = GerberFile.open(folder / f"{BOARD}-Edge_Cuts.gbr").bounding_box(
         unit=MM
     )
     outline = load_outline(built)
@@ -197,7 +207,7 @@ def test_gerbers_read_back_with_the_outline_and_two_copper_layers(built: Path) -
 
 def load_outline(out: Path) -> tuple[float, float]:
     """The outline's width and height from the README of the fab zip."""
-    with zipfile.ZipFile(out / "fully-coupled-fab.zip") as z:
+    with zipfile.ZipFile(out / f"{BOARD}-fab.zip") as z:
         readme = z.read("README.md").decode()
     width, height = re.search(r"Board ([\d.]+) x ([\d.]+) mm", readme).groups()  # type: ignore[union-attr]
     return float(width), float(height)
@@ -205,25 +215,22 @@ def load_outline(out: Path) -> tuple[float, float]:
 
 @pytest.mark.slow
 @pytest.mark.pcb
-def test_the_same_spec_gives_a_byte_identical_board(tmp_path: Path) -> None:
-    boards = []
-    for k in range(2):
-        out = tmp_path / str(k)
-        assert main(["build", "one-dof", "-o", str(out), "--pcb", "--grade", "TL074C"]) in (0, 3)
-        boards.append((out / "one-dof.kicad_pcb").read_bytes())
-        boards.append((out / "one-dof-fab.zip").read_bytes())
-    assert boards[0] == boards[2]
-    assert boards[1] == boards[3]
+def test_the_same_spec_gives_a_byte_identical_board(built: Path) -> None:
+    """The fixture's files again from the same spec (placement, routing and KiCad's part
+    run a second time), byte for byte."""
+    again = pcb_of(_board(BOARD))
+    for name in (f"{BOARD}.kicad_pcb", f"{BOARD}-fab.zip", f"{BOARD}-top.svg"):
+        assert again.files[name] == (built / name).read_bytes(), name
 
 
 @pytest.mark.slow
 @pytest.mark.pcb
 def test_four_layers_add_two_inner_ground_planes(tmp_path: Path) -> None:
-    args = ["build", "one-dof", "-o", str(tmp_path), "--pcb", "--layers", "4", "--grade", "TL074C"]
-    assert main(args) in (0, 3)  # 3: nets left unrouted (the placed board is still written)
-    with zipfile.ZipFile(tmp_path / "one-dof-fab.zip") as z:
-        names = set(z.namelist())
-    assert {"one-dof-In1_Cu.gbr", "one-dof-In2_Cu.gbr"} <= names
-    text = (tmp_path / "one-dof.kicad_pcb").read_text()
+    pcb = pcb_of(_board(BOARD), layers=4)
+    names = set(zipfile.ZipFile(io.BytesIO(pcb.files[f"{BOARD}-fab.zip"])).namelist())
+    assert {f"{BOARD}-In1_Cu.gbr", f"{BOARD}-In2_Cu.gbr"} <= names
+    text = pcb.files[f"{BOARD}.kicad_pcb"].decode()
     assert '(layer "In1.Cu")' in text and '(layer "In2.Cu")' in text
-    assert _error_kinds((tmp_path / "one-dof-drc.rpt").read_text()) <= {"[unconnected_items]"}
+    report = pcb.files[f"{BOARD}-drc.rpt"].decode()
+    assert _error_kinds(report) == set() and _unconnected(report) == 0
+    assert pcb.complete

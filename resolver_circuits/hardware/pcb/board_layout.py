@@ -21,6 +21,8 @@ HOLE_FOOTPRINT = "MountingHole:MountingHole_3.2mm_M3"
 ORIGIN_MM = (30.0, 30.0)
 """The board's top-left corner on KiCad's page."""
 LAYER_COUNTS = (2, 4)
+SPREADS = (1.0, 1.5, 2.0)
+"""The placement gaps tried in turn (``Spacing.scaled``) until a board routes completely."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,6 +38,8 @@ class Layout:
     power_nets: tuple[str, ...]
     plane: str
     routing: Routing
+    spread: float = 1.0
+    """The factor of the placement gaps this layout was made with (``SPREADS``)."""
 
 
 def power_nets(board: Board, placed: list[Placed]) -> frozenset[str]:
@@ -67,12 +71,27 @@ def holes_of(outline: Box) -> tuple[tuple[float, float], ...]:
     )
 
 
-def layout_board(board: Board, layers: int = 2, spread: float = 1.0) -> Layout:
-    """Place and route a board (``board_of_build(..., extras=True)``).
+def layout_board(board: Board, layers: int = 2) -> Layout:
+    """Place and route a board (``board_of_build(..., extras=True)``); a board that does not
+    route completely is placed again with more room (``SPREADS``), and the first complete
+    routing is kept (else the one with the fewest nets left).
 
     Raises:
         FootprintError: a part's footprint is not in KiCad's libraries.
     """
+    best: Layout | None = None
+    for spread in SPREADS:
+        layout = _layout(board, layers, spread)
+        if best is None or len(layout.routing.unrouted) < len(best.routing.unrouted):
+            best = layout
+        if not best.routing.unrouted:
+            break
+    assert best is not None
+    return best
+
+
+def _layout(board: Board, layers: int, spread: float) -> Layout:
+    """One placement, its gaps scaled by ``spread``, and its routing."""
     parts = physical_parts(board)
     placed = place(group_parts(board, parts), Spacing().scaled(spread))
     outline, placed = _outline(placed)
@@ -82,5 +101,13 @@ def layout_board(board: Board, layers: int = 2, spread: float = 1.0) -> Layout:
     power = power_nets(board, placed)
     routing = route_board(outline, placed, hole_boxes, power, GROUND)
     return Layout(
-        board.name, layers, outline, tuple(placed), holes, tuple(sorted(power)), GROUND, routing
+        board.name,
+        layers,
+        outline,
+        tuple(placed),
+        holes,
+        tuple(sorted(power)),
+        GROUND,
+        routing,
+        spread,
     )

@@ -12,9 +12,17 @@ from __future__ import annotations
 from collections import Counter, deque
 
 from resolver_circuits.hardware.pcb.route_grid import FREE, Grid
-from resolver_circuits.hardware.pcb.router import NetJob, Route, State, _Search, route_net
+from resolver_circuits.hardware.pcb.router import (
+    NetJob,
+    Route,
+    State,
+    _Search,
+    route_net,
+    strict_maps,
+)
 
 MAX_RIPS = 12
+ROUNDS = 3
 HISTORY_STEP = 3.0
 """What one fight adds to a cell's cost (a step costs 1 on top, 2 on the bottom)."""
 
@@ -22,7 +30,7 @@ HISTORY_STEP = 3.0
 def blockers(grid: Grid, job: NetJob) -> tuple[set[int], list[State]]:
     """The nets whose tracks the job's cheapest crossing paths run through, and the cells
     where they cross."""
-    search = _Search(grid, job.net, False, soft=True)
+    search = _Search(grid, job.net, False, strict_maps(grid, job.net, False, soft=True))
     tree = set(job.pads[0])
     found: set[int] = set()
     crossed: list[State] = []
@@ -43,15 +51,37 @@ def blockers(grid: Grid, job: NetJob) -> tuple[set[int], list[State]]:
 
 def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]]:
     """Every job routed, ripping up blockers where a signal job fails; the routes (by net,
-    then the plane's) and the jobs left incomplete."""
+    then the plane's) and the jobs left incomplete. The signal jobs still failing at the end
+    of a round start the next one (``ROUNDS``), their rip counts reset, the history kept."""
     by_net = {j.net: j for j in jobs if not (j.plane or j.tie)}
-    queue = deque(jobs)
     routes: dict[int, Route] = {}
     extra: list[Route] = []
-    rips: Counter[int] = Counter()
     failed: dict[int, NetJob] = {}
+    queue = deque(jobs)
+    for _ in range(ROUNDS):
+        _round(grid, queue, routes, extra, failed, by_net)
+        again = [failed[n] for n in sorted(failed) if n in by_net]
+        if not again:
+            break
+        queue = deque(again)
+    ordered = [routes[n] for n in sorted(routes)] + extra
+    return ordered, [failed[n] for n in sorted(failed)]
+
+
+def _round(
+    grid: Grid,
+    queue: deque[NetJob],
+    routes: dict[int, Route],
+    extra: list[Route],
+    failed: dict[int, NetJob],
+    by_net: dict[int, NetJob],
+) -> None:
+    """Route the queue until it is empty (victims of a rip-up join its end)."""
+    rips: Counter[int] = Counter()
     while queue:
         job = queue.popleft()
+        if job.net in routes and not (job.plane or job.tie):
+            grid.unroute(job.net)
         route, missed = route_net(grid, job)
         if job.plane or job.tie:
             extra.append(route)
@@ -66,8 +96,6 @@ def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]
             failed[job.net] = job
         else:
             failed.pop(job.net, None)
-    ordered = [routes[n] for n in sorted(routes)] + extra
-    return ordered, [failed[n] for n in sorted(failed)]
 
 
 def _rip(

@@ -18,6 +18,7 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from scipy import ndimage
 
 from resolver_circuits.hardware.pcb.route_grid import (
@@ -29,9 +30,12 @@ from resolver_circuits.hardware.pcb.route_grid import (
     Grid,
 )
 
-VIA_COST = 12
-BOTTOM_COST = 2
-"""Bottom-layer steps cost more: the bottom is the ground plane."""
+VIA_COST = 8
+BOTTOM_COST = 1
+"""A bottom-layer step costs as much as a top one: the bottom is the ground plane, but the
+top pour and the vias of every ground pad stitch its pieces together, and a board whose
+signals keep to the top does not route (fully-coupled: 7 nets left at 2, 1 at 1 with
+``VIA_COST`` 8 and 1.5 times the gaps)."""
 GREED = 1.5
 """Weight of the A* heuristic (> 1: faster, paths a little longer than the shortest)."""
 SOFT_COST = 30
@@ -86,31 +90,68 @@ def _h(box: tuple[int, int, int, int] | None, i: int, nx: int) -> float:
     return GREED * (dx + dy)
 
 
-class _Search:
-    """The A* of one net on the grid as it is now (a new search after every change)."""
+def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
+    """A net's maps on the grid as it is now: cells taken by another net are walls (the
+    blocker search, ``soft``, may cross other nets' tracks, not their pads, at a price)."""
+    own = grid.owner
+    mine = (own == FREE) | (own == net)
+    ok = _wide_ok(grid, mine, own, net) if wide else mine
+    step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
+    cost = np.where(ok, step, INF)
+    if soft:
+        crossable = ~mine & ((grid.base == FREE) | (grid.base == net)) & (own >= 0)
+        cost = np.where(crossable, step + SOFT_COST, cost)
+    return Maps(ok, via_cells(grid, mine), cost)
 
-    def __init__(self, grid: Grid, net: int, wide: bool, soft: bool = False) -> None:
+
+def _wide_ok(grid: Grid, mine: Bools, own: npt.NDArray[np.int32], net: int) -> Bools:
+    """Where a wide track's centre may go: its cell and its halo (the four neighbours) free
+    of other nets, and the stricter wide keep-out of other nets' pads."""
+    loose = mine | (own == BLOCKED)
+    ok = mine & ((grid.wide == FREE) | (grid.wide == net))
+    for s in (-1, 1, -grid.nx, grid.nx):
+        ok &= _shifted(loose, s)
+    return ok
+
+
+def via_cells(grid: Grid, mine: Bools) -> Bools:
+    """Cells where a net may drop a via: its 3 x 3 block its own (or free) on both layers,
+    no pad copper there, no other via within reach."""
+    both = mine[0] & mine[1]
+    n = grid.nx
+    out = both.copy()
+    for dy, dx in itertools.product((-1, 0, 1), repeat=2):
+        out &= _shifted(both, dy * n + dx)
+    return out & ~grid.interior.any(axis=0) & (grid.via_near == 0)
+
+
+@dataclass(frozen=True, slots=True)
+class Maps:
+    """What a search reads: where the net may step (``usable``), where it may drop a via,
+    and what entering each (layer, cell) costs (infinite where it may not)."""
+
+    usable: Bools
+    via: Bools
+    cost: npt.NDArray[np.float64]
+    via_cost: npt.NDArray[np.float64] | None = None
+    """What a via costs by cell (``VIA_COST`` everywhere when None)."""
+
+
+class _Search:
+    """The A* of one net on fixed maps (valid for the net's next connections as long as
+    only its own copper was added: ``commit`` keeps its via cells up to date)."""
+
+    def __init__(self, grid: Grid, net: int, wide: bool, maps: Maps) -> None:
         self.grid, self.net, self.wide = grid, net, wide
         n = grid.nx
         self.cells = grid.cells
         self.steps = (-1, 1, -n, n)
-        own = grid.owner
-        mine = (own == FREE) | (own == net)
-        ok = mine
-        if wide:
-            loose = mine | (own == BLOCKED)
-            ok = mine & ((grid.wide == FREE) | (grid.wide == net))
-            for s in self.steps:
-                ok &= _shifted(loose, s)
-        self.via = bytearray(self._vias(mine).tobytes())
-        step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
-        cost = np.where(ok, step, INF)
-        if soft:
-            crossable = ~mine & ((grid.base == FREE) | (grid.base == net)) & (own >= 0)
-            cost = np.where(crossable, step + SOFT_COST, cost)
-        self.cost: list[float] = cost.ravel().tolist()
-        self.usable = ok
-        self.passable = cost < INF
+        self.via = bytearray(maps.via.tobytes())
+        self.cost: list[float] = maps.cost.ravel().tolist()
+        vc = maps.via_cost
+        self.via_cost: list[float] = [float(VIA_COST)] * self.cells if vc is None else vc.tolist()
+        self.usable = maps.usable
+        self.passable = maps.cost < INF
         self.via_mask = np.frombuffer(self.via, dtype=np.bool_)
         self.labels: np.ndarray | None = None
 
@@ -134,22 +175,18 @@ class _Search:
             return bool(mine & set(np.unique(back).tolist()))
         return bool(mine & {int(labels[layer * cells + i]) for layer, i in targets})
 
-    def _vias(self, mine: Bools) -> Bools:
-        """Cells where this net may drop a via: its 3 x 3 block free (or its own) on both
-        layers, no pad copper there, no other via within reach."""
-        both = mine[0] & mine[1]
-        n = self.grid.nx
-        out = both.copy()
-        for dy, dx in itertools.product((-1, 0, 1), repeat=2):
-            out &= _shifted(both, dy * n + dx)
-        return out & ~self.grid.interior.any(axis=0) & (self.grid.via_near == 0)
-
     def find(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
         """The cheapest path from any source to any target (to the bottom layer through a
         via when ``targets`` is None), or None (at once when none can exist)."""
         if not self.reachable(sources, targets):
             return None
-        cells, nx, cost, via = self.cells, self.grid.nx, self.cost, self.via
+        cells, nx, cost, via, via_cost = (
+            self.cells,
+            self.grid.nx,
+            self.cost,
+            self.via,
+            self.via_cost,
+        )
         box = _box(targets, nx) if targets is not None else None
         goal = None if targets is None else {layer * cells + i for layer, i in targets}
         best = [INF] * (LAYERS * cells)
@@ -175,7 +212,7 @@ class _Search:
             ):
                 if t < 0 or (c := cost[t]) == INF:
                     continue
-                ng = g + c + (VIA_COST if t % cells == i else 0.0)
+                ng = g + c + (via_cost[i] if t % cells == i else 0.0)
                 if ng < best[t]:
                     best[t], came[t] = ng, s
                     heapq.heappush(heap, (ng + _h(box, t % cells, nx), ng, t))
@@ -188,26 +225,46 @@ class _Search:
         return [divmod(s, self.cells) for s in reversed(path)]
 
     def commit(self, path: list[State]) -> None:
-        """Mark a path's cells, a wide path's halo and each via's block as this net's (the
-        search stays valid for the net's next connection: only its via cells shrink)."""
-        grid, net, n = self.grid, self.net, self.grid.nx
-        block3 = [dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
-        r = VIA_REACH
-        for (la, a), (lb, _) in itertools.pairwise(path):
-            if la != lb:
-                grid.add_via(a, net)
-                for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
-                    self.via[a + dy * n + dx] = 0
-                self.labels = None
-                for layer in range(LAYERS):
-                    for k in block3:
-                        grid.take(layer, a + k, net)
+        """The path committed to the grid (``commit_path``)."""
+        self.forget_vias(commit_path(self.grid, self.net, self.wide, path))
+
+    def forget_vias(self, vias: list[int]) -> None:
+        """New vias of the net: their surroundings are no longer via cells for this search."""
+        n, r = self.grid.nx, VIA_REACH
+        for a in vias:
+            for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
+                self.via[a + dy * n + dx] = 0
+            self.labels = None
+
+
+def footprint(grid: Grid, wide: bool, path: list[State]) -> tuple[set[State], list[int]]:
+    """The (layer, cell)s a path's copper takes (its cells, a wide path's halo of free
+    cells, each via's 3 x 3 block on both layers) and its via cells."""
+    n = grid.nx
+    block3 = [dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+    cells: set[State] = set(path)
+    vias = [a for (la, a), (lb, _) in itertools.pairwise(path) if la != lb]
+    for a in vias:
+        cells.update((layer, a + k) for layer in range(LAYERS) for k in block3)
+    if wide:
         for layer, index in path:
+            for s in (-1, 1, -n, n):
+                if grid.base[layer, index + s] == FREE:
+                    cells.add((layer, index + s))
+    return cells, vias
+
+
+def commit_path(grid: Grid, net: int, wide: bool, path: list[State]) -> list[int]:
+    """Mark a path's copper as the net's on the grid (halo cells only where still free);
+    returns its vias."""
+    cells, vias = footprint(grid, wide, path)
+    on_path = set(path)
+    for a in vias:
+        grid.add_via(a, net)
+    for layer, index in sorted(cells):
+        if not wide or (layer, index) in on_path or grid.owner[layer, index] == FREE:
             grid.take(layer, index, net)
-            if self.wide:
-                for s in self.steps:
-                    if grid.owner[layer, index + s] == FREE:
-                        grid.take(layer, index + s, net)
+    return vias
 
 
 def _connect(
@@ -220,7 +277,9 @@ def _connect(
     """One connection, wide when the job is and there is room, else narrow; committed.
     ``searches`` keeps the job's searches between its connections (by width)."""
     for wide in (True, False) if job.wide else (False,):
-        search = searches.get(wide) or _Search(grid, job.net, wide)
+        search = searches.get(wide) or _Search(
+            grid, job.net, wide, strict_maps(grid, job.net, wide)
+        )
         searches[wide] = search
         starts = {s for s in sources if search.usable[s]} if wide else sources
         path = search.find(starts, targets) if starts else None

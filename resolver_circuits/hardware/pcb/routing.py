@@ -7,6 +7,7 @@ import itertools
 from dataclasses import dataclass
 
 from resolver_circuits.hardware.pcb.footprints import Box
+from resolver_circuits.hardware.pcb.negotiate import negotiate
 from resolver_circuits.hardware.pcb.placement import Placed
 from resolver_circuits.hardware.pcb.ripup import route_all
 from resolver_circuits.hardware.pcb.route_grid import (
@@ -19,6 +20,7 @@ from resolver_circuits.hardware.pcb.route_grid import (
 from resolver_circuits.hardware.pcb.router import NetJob, Route
 
 HOLE_KEEP_MM = 0.8
+BY_SPAN = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,11 +94,11 @@ def _jobs(
             )
             pads.setdefault(pin.net, []).append(cells)
     jobs = [
-        NetJob(ids[net], net in power, tuple(found), net == plane)
+        NetJob(ids[net], net in power, _prim(grid, found), net == plane)
         for net, found in pads.items()
         if len(found) > 1 and net != plane
     ]
-    jobs.sort(key=lambda j: (len(j.pads), j.net))
+    jobs.sort(key=lambda j: (_span(grid, j.pads) if BY_SPAN else len(j.pads), j.net))
     if plane not in pads:
         return jobs
     ground = tuple(pads[plane])
@@ -107,6 +109,36 @@ def _jobs(
     ]
 
 
+def _centre(grid: Grid, pad: frozenset[tuple[int, int]]) -> tuple[float, float]:
+    cells = [divmod(i, grid.nx) for _, i in pad]
+    return sum(c[1] for c in cells) / len(cells), sum(c[0] for c in cells) / len(cells)
+
+
+def _span(grid: Grid, pads: tuple[frozenset[tuple[int, int]], ...]) -> float:
+    """Half the perimeter of the pads' bounding box (cells): short nets are routed first."""
+    xs, ys = zip(*(_centre(grid, p) for p in pads), strict=True)
+    return max(xs) - min(xs) + max(ys) - min(ys)
+
+
+def _prim(
+    grid: Grid, pads: list[frozenset[tuple[int, int]]]
+) -> tuple[frozenset[tuple[int, int]], ...]:
+    """A net's pads in the order a minimum spanning tree (Manhattan, from the first pad)
+    reaches them, so each connection joins the tree where it is nearest."""
+    centres = [_centre(grid, p) for p in pads]
+    order = [0]
+    gap = [abs(c[0] - centres[0][0]) + abs(c[1] - centres[0][1]) for c in centres]
+    left = set(range(1, len(pads)))
+    while left:
+        k = min(left, key=lambda j: (gap[j], j))
+        left.remove(k)
+        order.append(k)
+        for j in left:
+            d = abs(centres[j][0] - centres[k][0]) + abs(centres[j][1] - centres[k][1])
+            gap[j] = min(gap[j], d)
+    return tuple(pads[k] for k in order)
+
+
 def route_board(
     outline: Box, placed: list[Placed], holes: list[Box], power: frozenset[str], plane: str
 ) -> Routing:
@@ -115,8 +147,10 @@ def route_board(
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
     grid = _grid(outline, placed, list(holes), ids)
-    routes, failed = route_all(grid, _jobs(grid, placed, ids, power, plane))
-    return _tracks(routes, failed, grid, names)
+    jobs = _jobs(grid, placed, ids, power, plane)
+    kept, left = negotiate(grid, [j for j in jobs if not j.tie])
+    routes, failed = route_all(grid, left + [j for j in jobs if j.tie])
+    return _tracks(list(kept.values()) + routes, failed, grid, names)
 
 
 def _tracks(routes: list[Route], failed: list[NetJob], grid: Grid, names: list[str]) -> Routing:

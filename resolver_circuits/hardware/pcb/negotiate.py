@@ -1,0 +1,174 @@
+"""Negotiated congestion (pure): PathFinder (McMurchie and Ebeling, FPGA 1995) on the
+routing grid.
+
+Every net is routed as if alone, other nets' tracks passable at a price: a (layer, cell)
+that k other nets use costs (step + history) * (1 + present * k). After each round the
+cells still shared get a higher history cost, the present factor grows, and only the nets
+on shared cells are routed again, until no cell is shared (or ``ITERATIONS``). Pads and
+their keep-outs stay walls for other nets, and vias keep their spacing, so a round without
+shared cells is a legal routing. The nets still sharing at the end are taken out and left to
+the strict router with rip-up (``ripup.route_all``) on the grid of the others.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Grid, Ints
+from resolver_circuits.hardware.pcb.router import (
+    BOTTOM_COST,
+    INF,
+    VIA_COST,
+    Maps,
+    NetJob,
+    Route,
+    State,
+    _Search,
+    _wide_ok,
+    footprint,
+    via_cells,
+)
+from resolver_circuits.hardware.pcb.router import LAYERS as _LAYERS
+
+assert LAYERS == _LAYERS
+ITERATIONS = 40
+PRESENT_START = 0.5
+PRESENT_GROWTH = 2.0
+HISTORY_STEP = 1.0
+
+
+@dataclass
+class _Usage:
+    """Which nets use which cells (mutable while the rounds run)."""
+
+    count: Ints
+    cells: dict[int, set[State]] = field(default_factory=dict)
+    routes: dict[int, Route] = field(default_factory=dict)
+    missed: dict[int, int] = field(default_factory=dict)
+
+    def add(self, net: int, cells: set[State]) -> None:
+        self.cells.setdefault(net, set()).update(cells)
+
+    def place(self, net: int) -> None:
+        layer, index = _arrays(self.cells.get(net, set()))
+        np.add.at(self.count, (layer, index), 1)
+
+    def remove(self, net: int) -> None:
+        layer, index = _arrays(self.cells.pop(net, set()))
+        np.add.at(self.count, (layer, index), -1)
+
+
+def _arrays(cells: set[State]) -> tuple[np.ndarray, np.ndarray]:
+    if not cells:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    layer, index = np.array(sorted(cells), dtype=np.int64).T
+    return layer, index
+
+
+def _maps(grid: Grid, usage: _Usage, net: int, wide: bool, present: float) -> Maps:
+    """The net's maps: pads of other nets are walls, other nets' tracks cost more the more
+    nets share them (the net's own use is taken out before it is routed again)."""
+    base = grid.base
+    mine = (base == FREE) | (base == net)
+    ok = _wide_ok(grid, mine, base, net) if wide else mine
+    shared = usage.count.astype(np.float64)
+    if wide:
+        n = grid.nx
+        for s in (-1, 1, -n, n):
+            shared = np.maximum(shared, np.roll(usage.count, -s, axis=-1))
+    step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
+    cost = np.where(ok, step * (1.0 + present * shared), INF)
+    block = usage.count.max(axis=0)
+    n = grid.nx
+    around = block.copy()
+    for k in (-n - 1, -n, -n + 1, -1, 1, n - 1, n, n + 1):
+        around = np.maximum(around, np.roll(block, -k))
+    via_cost = VIA_COST * (1.0 + present * around)
+    return Maps(ok, via_cells(grid, mine), cost, via_cost)
+
+
+def _route(grid: Grid, usage: _Usage, job: NetJob, present: float) -> None:
+    """One net routed on the maps of the moment, its use recorded."""
+    searches: dict[bool, _Search] = {}
+    paths: list[tuple[tuple[State, ...], bool]] = []
+    missed = 0
+    pads = [p for p in job.pads if not (job.plane and any(la == LAYERS - 1 for la, _ in p))]
+    tree: set[State] = set() if job.plane else set(job.pads[0])
+    for pad in pads if job.plane else pads[1:]:
+        if tree & pad and not job.plane:
+            tree |= pad
+            continue
+        found = None
+        for wide in (True, False) if job.wide else (False,):
+            if wide not in searches:
+                searches[wide] = _Search(
+                    grid, job.net, wide, _maps(grid, usage, job.net, wide, present)
+                )
+            search = searches[wide]
+            starts = set(pad) if job.plane else tree
+            starts = {s for s in starts if search.usable[s]} if wide else starts
+            path = search.find(starts, None if job.plane else pad) if starts else None
+            if path is not None:
+                found = (path, wide)
+                break
+        if found is None:
+            missed += 1
+            continue
+        path, wide = found
+        cells, vias = footprint(grid, wide, path)
+        usage.add(job.net, cells)
+        for a in vias:
+            grid.add_via(a, job.net)
+        for search in searches.values():
+            search.forget_vias(vias)
+        paths.append((tuple(path), wide))
+        if not job.plane:
+            tree |= set(path) | pad
+    usage.routes[job.net] = Route(job.net, tuple(paths))
+    usage.missed[job.net] = missed
+    usage.place(job.net)
+
+
+def _rip(grid: Grid, usage: _Usage, net: int) -> None:
+    usage.remove(net)
+    grid.unroute(net)
+    usage.routes.pop(net, None)
+    usage.missed.pop(net, None)
+
+
+def _sharing(usage: _Usage) -> list[int]:
+    """The nets on a cell another net uses too."""
+    shared = usage.count > 1
+    return sorted(
+        net for net, cells in usage.cells.items() if any(shared[layer, i] for layer, i in cells)
+    )
+
+
+def negotiate(grid: Grid, jobs: list[NetJob]) -> tuple[dict[int, Route], list[NetJob]]:
+    """The jobs (signal and plane, not the tie) routed by negotiated congestion; the routes
+    that share no cell (their copper and vias committed to the grid) and the jobs left (a
+    pad unreached or a cell still shared at the end)."""
+    usage = _Usage(np.zeros((LAYERS, grid.cells), dtype=np.int32))
+    by_net = {j.net: j for j in jobs}
+    present = PRESENT_START
+    for job in jobs:
+        _route(grid, usage, job, present)
+    for _ in range(ITERATIONS):
+        sharing = _sharing(usage)
+        if not sharing:
+            break
+        grid.history[usage.count > 1] += HISTORY_STEP
+        present *= PRESENT_GROWTH
+        for net in sharing:
+            _rip(grid, usage, net)
+            _route(grid, usage, by_net[net], present)
+    left = set(_sharing(usage)) | {n for n, m in usage.missed.items() if m}
+    for net in sorted(left):
+        _rip(grid, usage, net)
+    for net, cells in sorted(usage.cells.items()):
+        for layer, index in sorted(cells):
+            grid.take(layer, index, net)
+    kept = {n: usage.routes[n] for n in sorted(usage.routes) if n not in left}
+    return kept, [by_net[n] for n in sorted(left)]
