@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections import Counter, deque
 
+from resolver_circuits.hardware.pcb.plane import islands_left, next_island
 from resolver_circuits.hardware.pcb.route_grid import FREE, Grid
 from resolver_circuits.hardware.pcb.router import (
     NetJob,
@@ -49,23 +50,56 @@ def blockers(grid: Grid, job: NetJob) -> tuple[set[int], list[State]]:
     return {n for n in found if n >= 0}, crossed
 
 
-def route_all(grid: Grid, jobs: list[NetJob]) -> tuple[list[Route], list[NetJob]]:
-    """Every job routed, ripping up blockers where a signal job fails; the routes (by net,
-    then the plane's) and the jobs left incomplete. The signal jobs still failing at the end
-    of a round start the next one (``ROUNDS``), their rip counts reset, the history kept."""
+def route_all(
+    grid: Grid, jobs: list[NetJob], routed: dict[int, Route] | None = None
+) -> tuple[list[Route], list[NetJob]]:
+    """Every job routed (but those ``routed`` already, on the grid), ripping up blockers
+    where a signal job fails; the routes (by net, then the plane's) and the jobs left
+    incomplete. The signal jobs still failing at the end of a round start the next one
+    (``ROUNDS``), their rip counts reset, the history kept. Then the plane's islands are
+    tied to it (``tie`` jobs)."""
     by_net = {j.net: j for j in jobs if not (j.plane or j.tie)}
-    routes: dict[int, Route] = {}
+    routes = dict(routed or {})
     extra: list[Route] = []
     failed: dict[int, NetJob] = {}
-    queue = deque(jobs)
+    queue = deque(j for j in jobs if not j.tie and j.net not in routes)
     for _ in range(ROUNDS):
         _round(grid, queue, routes, extra, failed, by_net)
         again = [failed[n] for n in sorted(failed) if n in by_net]
         if not again:
             break
         queue = deque(again)
+    for job in (j for j in jobs if j.tie):
+        extra += _tie(grid, job, routes, failed, by_net)
     ordered = [routes[n] for n in sorted(routes)] + extra
     return ordered, [failed[n] for n in sorted(failed)]
+
+
+def _tie(
+    grid: Grid,
+    job: NetJob,
+    routes: dict[int, Route],
+    failed: dict[int, NetJob],
+    by_net: dict[int, NetJob],
+) -> list[Route]:
+    """Tracks from each island of the plane to its largest piece, the signals in the way
+    taken up and routed again; the islands left make the plane a failed job."""
+    out: list[Route] = []
+    tried: set[int] = set()
+    while (island := next_island(grid, job, tried)) is not None:
+        route, missed = route_net(grid, island)
+        if missed:
+            found, _ = blockers(grid, island)
+            victims = sorted(v for v in found if v in routes and v in by_net)
+            for v in victims:
+                grid.unroute(v)
+                del routes[v]
+            route, missed = route_net(grid, island)
+            _round(grid, deque(by_net[v] for v in victims), routes, out, failed, by_net)
+        out.append(route)
+    if islands_left(grid, job):
+        failed[-1 - job.net] = job
+    return out
 
 
 def _round(
@@ -80,12 +114,12 @@ def _round(
     rips: Counter[int] = Counter()
     while queue:
         job = queue.popleft()
-        if job.net in routes and not (job.plane or job.tie):
+        if job.net in routes and not job.plane:
             grid.unroute(job.net)
         route, missed = route_net(grid, job)
-        if job.plane or job.tie:
+        if job.plane:
             extra.append(route)
-            if missed and job.plane:
+            if missed:
                 failed[-1 - job.net] = job
             continue
         if missed:

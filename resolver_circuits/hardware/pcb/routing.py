@@ -148,9 +148,9 @@ def route_board(
     ids = {name: k for k, name in enumerate(names)}
     grid = _grid(outline, placed, list(holes), ids)
     jobs = _jobs(grid, placed, ids, power, plane)
-    kept, left = negotiate(grid, [j for j in jobs if not j.tie])
-    routes, failed = route_all(grid, left + [j for j in jobs if j.tie])
-    return _tracks(list(kept.values()) + routes, failed, grid, names)
+    kept, _ = negotiate(grid, [j for j in jobs if not j.tie])
+    routes, failed = route_all(grid, jobs, kept)
+    return _tracks(routes, failed, grid, names)
 
 
 def _tracks(routes: list[Route], failed: list[NetJob], grid: Grid, names: list[str]) -> Routing:
