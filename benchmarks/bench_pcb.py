@@ -2,11 +2,12 @@
 
 Boards: the four built-ins, seeded random routings for n = 2..8 (``core.samples``, seed 0,
 5 N at each t_j as ``tests/conftest.py`` ``sample_spec``) and the 16-joint hand of four
-4-joint moment-arm fingers (``tests/test_lowering.py``). Each is built as ``build NAME --pcb --grade
-TL074C`` builds it (inputs buffered, the grade forced, no Monte Carlo), then ``hardware.pcb.pcb_files.pcb_of``; the
-table gives parts, board size, the factor of the placement gaps the first complete
-routing needed (``board_layout.SPREADS``), routing time (pure Python), KiCad time (zone fill, DRC, plots),
-nets left unrouted, KiCad's DRC errors and unconnected items.
+4-joint moment-arm fingers (``tests/test_lowering.py``). Each is built as
+``build NAME --pcb --grade TL074C`` builds it (inputs buffered, the grade forced, no Monte
+Carlo), then laid out (``board_layout.layout_board``) and checked (``pcbnew_edge``); the
+table gives parts, board size, the factor of the placement gaps the first complete routing
+needed (``board_layout.SPREADS``), routing time (pure Python), KiCad time (zone fill, DRC,
+plots), nets left unrouted, KiCad's DRC errors and unconnected items.
 
 The baseline in the same run is the build alone (``circuit.compile.build`` plus the KiCad
 netlist/schematic writers: ``drawing_files``), so the ratio says what ``--pcb`` adds.

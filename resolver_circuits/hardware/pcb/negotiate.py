@@ -30,9 +30,7 @@ from resolver_circuits.hardware.pcb.router import (
     footprint,
     via_cells,
 )
-from resolver_circuits.hardware.pcb.router import LAYERS as _LAYERS
 
-assert LAYERS == _LAYERS
 ITERATIONS = 40
 PRESENT_START = 0.5
 PRESENT_GROWTH = 2.0

@@ -101,12 +101,12 @@ def _free(box: Box, placed: list[Placed], gap_mm: float, anchor_gap_mm: float) -
 def _offsets(side: float) -> npt.NDArray[np.float64]:
     """Lattice offsets (i, j) by distance (then by position, for a fixed order); read-only."""
     steps = int(SEARCH_MM / LATTICE_MM)
-    i, j = np.meshgrid(np.arange(-steps, steps + 1), np.arange(-steps, steps + 1), indexing="ij")
-    i, j = i.ravel(), j.ravel()
+    span = np.arange(-steps, steps + 1)
+    i, j = np.repeat(span, len(span)), np.tile(span, len(span))
     keep = (i * side >= 0) if side != 0 else np.ones(len(i), dtype=np.bool_)
-    i, j = i[keep], j[keep]
-    order = np.lexsort((j, i, i * i + j * j))
-    out = np.stack([i[order], j[order]], axis=1).astype(np.float64)
+    ki, kj = i[keep], j[keep]
+    order = np.lexsort((kj, ki, ki * ki + kj * kj))
+    out = np.stack([ki[order], kj[order]], axis=1).astype(np.float64)
     out.flags.writeable = False
     return out
 

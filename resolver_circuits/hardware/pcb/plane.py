@@ -15,7 +15,7 @@ import itertools
 import numpy as np
 from scipy import ndimage
 
-from resolver_circuits.hardware.pcb.route_grid import FREE, Bools, Grid
+from resolver_circuits.hardware.pcb.route_grid import FREE, Bools, Grid, Ints
 from resolver_circuits.hardware.pcb.router import NetJob, State
 
 
@@ -27,10 +27,10 @@ def _pour(grid: Grid, plane: int) -> Bools:
     near = other.copy()
     for dy, dx in itertools.product((-1, 0, 1), repeat=2):
         near |= np.roll(other, -(dy * n + dx), axis=-1)
-    return (own == plane) | ((own == FREE) & ~near)
+    return np.asarray((own == plane) | ((own == FREE) & ~near), dtype=np.bool_)
 
 
-def pieces(grid: Grid, plane: int) -> np.ndarray:
+def pieces(grid: Grid, plane: int) -> Ints:
     """The connected pieces of the plane's copper by flat state (front, then back; 0: none)."""
     pour = _pour(grid, plane)
     joins = np.zeros(grid.cells, dtype=np.bool_)
@@ -38,11 +38,11 @@ def pieces(grid: Grid, plane: int) -> np.ndarray:
     joins |= grid.interior.all(axis=0) & (grid.base[0] == plane)
     stack = np.stack([pour[0], joins & pour[0] & pour[1], pour[1]])
     labels, _ = ndimage.label(stack.reshape(3, grid.ny, grid.nx))
-    return labels.reshape(3, -1)[[0, 2]].ravel()
+    return np.asarray(labels.reshape(3, -1)[[0, 2]].ravel(), dtype=np.int32)
 
 
 def _groups(
-    labels: np.ndarray, pads: tuple[frozenset[State], ...], cells: int
+    labels: Ints, pads: tuple[frozenset[State], ...], cells: int
 ) -> list[tuple[int, set[int]]]:
     """The pieces the plane pads lie on, each with its pads, the most pads first."""
     by_piece: dict[int, set[int]] = {}

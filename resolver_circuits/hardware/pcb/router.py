@@ -111,7 +111,7 @@ def _wide_ok(grid: Grid, mine: Bools, own: npt.NDArray[np.int32], net: int) -> B
     ok = mine & ((grid.wide == FREE) | (grid.wide == net))
     for s in (-1, 1, -grid.nx, grid.nx):
         ok &= _shifted(loose, s)
-    return ok
+    return np.asarray(ok, dtype=np.bool_)
 
 
 def via_cells(grid: Grid, mine: Bools) -> Bools:
@@ -122,7 +122,7 @@ def via_cells(grid: Grid, mine: Bools) -> Bools:
     out = both.copy()
     for dy, dx in itertools.product((-1, 0, 1), repeat=2):
         out &= _shifted(both, dy * n + dx)
-    return out & ~grid.interior.any(axis=0) & (grid.via_near == 0)
+    return np.asarray(out & ~grid.interior.any(axis=0) & (grid.via_near == 0), dtype=np.bool_)
 
 
 @dataclass(frozen=True, slots=True)

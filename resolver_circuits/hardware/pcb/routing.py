@@ -4,6 +4,7 @@ with two or more pads, the passes of the maze router, and its paths as tracks an
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 from resolver_circuits.hardware.pcb.footprints import Box
@@ -20,7 +21,8 @@ from resolver_circuits.hardware.pcb.route_grid import (
 from resolver_circuits.hardware.pcb.router import NetJob, Route
 
 HOLE_KEEP_MM = 0.8
-BY_SPAN = False
+CORE = 0.7
+"""Below 1/sqrt(2): the core of a round pad's box lies inside the circle."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,10 +89,7 @@ def _jobs(
             pad = p.footprint.pad(pin.number)
             box = pad.box.moved(p.x_mm, p.y_mm)
             cells = frozenset(
-                (layer, index)
-                for layer in _layers(pad.through)
-                for index, d in grid.cells_near(box, 1e-9)
-                if d == 0.0
+                (layer, index) for layer in _layers(pad.through) for index in _terminals(grid, box)
             )
             pads.setdefault(pin.net, []).append(cells)
     jobs = [
@@ -98,7 +97,7 @@ def _jobs(
         for net, found in pads.items()
         if len(found) > 1 and net != plane
     ]
-    jobs.sort(key=lambda j: (_span(grid, j.pads) if BY_SPAN else len(j.pads), j.net))
+    jobs.sort(key=lambda j: (len(j.pads), j.net))
     if plane not in pads:
         return jobs
     ground = tuple(pads[plane])
@@ -109,15 +108,29 @@ def _jobs(
     ]
 
 
+def _core(box: Box) -> Box:
+    """The middle of a pad's box, ``CORE`` of its size: inside the pad whatever its shape
+    (a round pad's corners are not copper, nor a rounded rectangle's), so that a track
+    ending on one of its cells ends on copper."""
+    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    hx, hy = box.width_mm * CORE / 2, box.height_mm * CORE / 2
+    return Box(cx - hx, cy - hy, cx + hx, cy + hy)
+
+
+def _terminals(grid: Grid, box: Box) -> list[int]:
+    """The cells a track may end on in a pad: those in its core, else the one nearest its
+    centre."""
+    core = [i for i, d in grid.cells_near(_core(box), 1e-9) if d == 0.0]
+    if core:
+        return core
+    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    inside = [i for i, d in grid.cells_near(box, 1e-9) if d == 0.0]
+    return [min(inside, key=lambda i: (math.dist(grid.point(i), (cx, cy)), i))]
+
+
 def _centre(grid: Grid, pad: frozenset[tuple[int, int]]) -> tuple[float, float]:
     cells = [divmod(i, grid.nx) for _, i in pad]
     return sum(c[1] for c in cells) / len(cells), sum(c[0] for c in cells) / len(cells)
-
-
-def _span(grid: Grid, pads: tuple[frozenset[tuple[int, int]], ...]) -> float:
-    """Half the perimeter of the pads' bounding box (cells): short nets are routed first."""
-    xs, ys = zip(*(_centre(grid, p) for p in pads), strict=True)
-    return max(xs) - min(xs) + max(ys) - min(ys)
 
 
 def _prim(
