@@ -98,9 +98,10 @@ def _free(box: Box, placed: list[Placed], gap_mm: float, anchor_gap_mm: float) -
 
 
 @cache
-def _offsets(side: float) -> npt.NDArray[np.float64]:
-    """Lattice offsets (i, j) by distance (then by position, for a fixed order); read-only."""
-    steps = int(SEARCH_MM / LATTICE_MM)
+def _offsets(side: float, search_mm: float) -> npt.NDArray[np.float64]:
+    """Lattice offsets (i, j) within ``search_mm`` by distance (then by position, for a
+    fixed order); read-only."""
+    steps = int(search_mm / LATTICE_MM)
     span = np.arange(-steps, steps + 1)
     i, j = np.repeat(span, len(span)), np.tile(span, len(span))
     keep = (i * side >= 0) if side != 0 else np.ones(len(i), dtype=np.bool_)
@@ -120,23 +121,24 @@ def _spot(
 ) -> tuple[float, float]:
     """The free lattice position nearest ``target`` (courtyard centre), on the anchor's
     board side when ``side`` is +1 (right of it) or -1 (left of it); every candidate of the
-    search window tested at once."""
+    search window tested at once, the window doubled while none is free."""
     c = fp.courtyard
     ox = _snap(target[0] - (c.x0 + c.x1) / 2)
     oy = _snap(target[1] - (c.y0 + c.y1) / 2)
-    offsets = _offsets(side)
-    x = ox + offsets[:, 0] * LATTICE_MM
-    y = oy + offsets[:, 1] * LATTICE_MM
-    x0, y0, x1, y1 = c.x0 + x, c.y0 + y, c.x1 + x, c.y1 + y
-    free = np.ones(len(x), dtype=np.bool_)
-    for k, p in enumerate(placed):
-        g = gaps[1] if k == 0 else gaps[0]
-        q = p.courtyard
-        free &= ~((x0 - g < q.x1) & (q.x0 < x1 + g) & (y0 - g < q.y1) & (q.y0 < y1 + g))
-    if not free.any():
-        raise AssertionError("no free spot within the search window")
-    first = int(np.argmax(free))
-    return float(x[first]), float(y[first])
+    for search_mm in (SEARCH_MM, 2 * SEARCH_MM, 4 * SEARCH_MM):
+        offsets = _offsets(side, search_mm)
+        x = ox + offsets[:, 0] * LATTICE_MM
+        y = oy + offsets[:, 1] * LATTICE_MM
+        x0, y0, x1, y1 = c.x0 + x, c.y0 + y, c.x1 + x, c.y1 + y
+        free = np.ones(len(x), dtype=np.bool_)
+        for k, p in enumerate(placed):
+            g = gaps[1] if k == 0 else gaps[0]
+            q = p.courtyard
+            free &= ~((x0 - g < q.x1) & (q.x0 < x1 + g) & (y0 - g < q.y1) & (q.y0 < y1 + g))
+        if free.any():
+            first = int(np.argmax(free))
+            return float(x[first]), float(y[first])
+    raise AssertionError("no free spot within four times the search window")
 
 
 def layout_group(group: Group, side: float = 0.0, spacing: Spacing = Spacing()) -> list[Placed]:
