@@ -39,6 +39,8 @@ def add_footprints(board, plan, nets):
         fp.SetValue(f["value"])
         fp.SetPosition(point(f["x"], f["y"]))
         fp.SetOrientationDegrees(f["rotation"])
+        if f["lib"].startswith("MountingHole:"):
+            fp.Reference().SetVisible(False)  # "H1" at the board's corner: clipped, not needed
         board.Add(fp)
         for pad in fp.Pads():
             net = f["pads"].get(pad.GetNumber())

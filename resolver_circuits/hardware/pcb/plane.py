@@ -15,7 +15,7 @@ import itertools
 import numpy as np
 from scipy import ndimage
 
-from resolver_circuits.hardware.pcb.route_grid import FREE, Bools, Grid, Ints
+from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Bools, Grid, Ints
 from resolver_circuits.hardware.pcb.router import NetJob, State
 
 
@@ -54,7 +54,8 @@ def _groups(
 
 def next_island(grid: Grid, job: NetJob, tried: set[int]) -> NetJob | None:
     """The next island of the plane not yet tried (by its first pad), as a job of two
-    "pads": the island's pads and the plane copper of the largest piece; None if none."""
+    "pads": the island's pads and the copper of the largest piece a track may end on (its
+    pads and vias; a tie ending on the pour alone would dangle); None if none."""
     cells = grid.cells
     labels = pieces(grid, job.net)
     groups = _groups(labels, job.pads, cells)
@@ -62,9 +63,16 @@ def next_island(grid: Grid, job: NetJob, tried: set[int]) -> NetJob | None:
     if not islands:
         return None
     tried.add(min(islands[0]))
-    main = np.flatnonzero((labels == groups[0][0]) & (grid.owner.ravel() == job.net))
+    piece = groups[0][0]
+    vias = {
+        (layer, i)
+        for i in grid.net_vias.get(job.net, set())
+        for layer in range(LAYERS)
+        if labels[layer * cells + i] == piece
+    }
+    main = frozenset(vias).union(*(job.pads[k] for k in groups[0][1]))
     island = frozenset().union(*(job.pads[k] for k in islands[0]))
-    return NetJob(job.net, False, (island, frozenset(divmod(int(s), cells) for s in main)))
+    return NetJob(job.net, False, (island, main))
 
 
 def islands_left(grid: Grid, job: NetJob) -> int:
