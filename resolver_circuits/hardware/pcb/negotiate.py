@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from resolver_circuits.hardware.pcb.plane import next_island
 from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Grid, Ints
 from resolver_circuits.hardware.pcb.router import (
     BOTTOM_COST,
@@ -35,6 +36,8 @@ ITERATIONS = 40
 PRESENT_START = 0.5
 PRESENT_GROWTH = 2.0
 HISTORY_STEP = 1.0
+TIE_ROUNDS = 4
+"""Settle, tie the plane's islands, settle again: at most this many times."""
 
 
 @dataclass
@@ -144,6 +147,64 @@ def _sharing(usage: _Usage) -> list[int]:
     )
 
 
+def _settle(
+    grid: Grid,
+    usage: _Usage,
+    by_net: dict[int, NetJob],
+    present: float,
+    fixed: frozenset[int],
+) -> float:
+    """Rounds until no cell is shared (or ``ITERATIONS``); the present factor reached. The
+    ``fixed`` nets are not routed again (the plane once it has ties: the others move)."""
+    for _ in range(ITERATIONS):
+        sharing = _sharing(usage)
+        if not sharing:
+            break
+        grid.history[usage.count > 1] += HISTORY_STEP
+        present *= PRESENT_GROWTH
+        movable = [n for n in sharing if n not in fixed] or sharing
+        for net in movable:
+            _rip(grid, usage, net)
+            _route(grid, usage, by_net[net], present)
+    return present
+
+
+def _owners(grid: Grid, usage: _Usage) -> Ints:
+    """The grid's owners with every net's use on it (the last net wins a shared cell)."""
+    owner = grid.base.copy()
+    for net, cells in sorted(usage.cells.items()):
+        layer, index = _arrays(cells)
+        owner[layer, index] = net
+    return owner
+
+
+def _tie(grid: Grid, usage: _Usage, plane: NetJob, present: float) -> bool:
+    """Tracks of the plane net from each island of its pour to the largest piece, routed
+    like any connection (other nets' tracks passable at a price, so that the next rounds
+    move them out of the way); whether any was added."""
+    tried: set[int] = set()
+    added = False
+    while (island := next_island(grid, plane, tried, _owners(grid, usage))) is not None:
+        own = usage.cells.get(plane.net, set())
+        layer, index = _arrays(own)
+        np.add.at(usage.count, (layer, index), -1)  # the plane's own copper costs it nothing
+        maps = _maps(grid, usage, plane.net, False, present)
+        np.add.at(usage.count, (layer, index), 1)
+        path = _Search(grid, plane.net, False, maps).find(set(island.pads[0]), island.pads[1])
+        if path is None:
+            continue
+        cells, vias = footprint(grid, False, path)
+        new_layer, new_index = _arrays(cells - own)
+        np.add.at(usage.count, (new_layer, new_index), 1)
+        usage.add(plane.net, cells)
+        for a in vias:
+            grid.add_via(a, plane.net)
+        old = usage.routes[plane.net].paths
+        usage.routes[plane.net] = Route(plane.net, (*old, (tuple(path), False)))
+        added = True
+    return added
+
+
 def negotiate(grid: Grid, jobs: list[NetJob]) -> tuple[dict[int, Route], list[NetJob]]:
     """The jobs (signal and plane, not the tie) routed by negotiated congestion; the routes
     that share no cell (their copper and vias committed to the grid) and the jobs left (a
@@ -153,15 +214,12 @@ def negotiate(grid: Grid, jobs: list[NetJob]) -> tuple[dict[int, Route], list[Ne
     present = PRESENT_START
     for job in jobs:
         _route(grid, usage, job, present)
-    for _ in range(ITERATIONS):
-        sharing = _sharing(usage)
-        if not sharing:
+    plane = next((j for j in jobs if j.plane), None)
+    present = _settle(grid, usage, by_net, present, frozenset())
+    for _ in range(TIE_ROUNDS if plane else 0):
+        if plane is None or not _tie(grid, usage, plane, present):
             break
-        grid.history[usage.count > 1] += HISTORY_STEP
-        present *= PRESENT_GROWTH
-        for net in sharing:
-            _rip(grid, usage, net)
-            _route(grid, usage, by_net[net], present)
+        present = _settle(grid, usage, by_net, present, frozenset({plane.net}))
     left = set(_sharing(usage)) | {n for n, m in usage.missed.items() if m}
     for net in sorted(left):
         _rip(grid, usage, net)

@@ -19,9 +19,8 @@ from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Bools, Grid,
 from resolver_circuits.hardware.pcb.router import NetJob, State
 
 
-def _pour(grid: Grid, plane: int) -> Bools:
+def _pour(grid: Grid, plane: int, own: Ints) -> Bools:
     """The cells of each layer the plane's pours and copper can cover."""
-    own = grid.owner
     other = (own != FREE) & (own != plane)
     n = grid.nx
     near = other.copy()
@@ -30,9 +29,10 @@ def _pour(grid: Grid, plane: int) -> Bools:
     return np.asarray((own == plane) | ((own == FREE) & ~near), dtype=np.bool_)
 
 
-def pieces(grid: Grid, plane: int) -> Ints:
-    """The connected pieces of the plane's copper by flat state (front, then back; 0: none)."""
-    pour = _pour(grid, plane)
+def pieces(grid: Grid, plane: int, owner: Ints | None = None) -> Ints:
+    """The connected pieces of the plane's copper by flat state (front, then back; 0: none),
+    with the grid's owners or the given ones."""
+    pour = _pour(grid, plane, grid.owner if owner is None else owner)
     joins = np.zeros(grid.cells, dtype=np.bool_)
     joins[sorted(grid.net_vias.get(plane, set()))] = True
     joins |= grid.interior.all(axis=0) & (grid.base[0] == plane)
@@ -52,12 +52,14 @@ def _groups(
     return sorted(by_piece.items(), key=lambda g: (-len(g[1]), min(g[1])))
 
 
-def next_island(grid: Grid, job: NetJob, tried: set[int]) -> NetJob | None:
+def next_island(
+    grid: Grid, job: NetJob, tried: set[int], owner: Ints | None = None
+) -> NetJob | None:
     """The next island of the plane not yet tried (by its first pad), as a job of two
     "pads": the island's pads and the copper of the largest piece a track may end on (its
     pads and vias; a tie ending on the pour alone would dangle); None if none."""
     cells = grid.cells
-    labels = pieces(grid, job.net)
+    labels = pieces(grid, job.net, owner)
     groups = _groups(labels, job.pads, cells)
     islands = [pads for _, pads in groups[1:] if min(pads) not in tried]
     if not islands:
