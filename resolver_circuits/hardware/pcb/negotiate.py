@@ -6,8 +6,10 @@ that k other nets use costs (step + history) * (1 + present * k). After each rou
 cells still shared get a higher history cost, the present factor grows, and only the nets
 on shared cells are routed again, until no cell is shared (or ``ITERATIONS``). Pads and
 their keep-outs stay walls for other nets, and vias keep their spacing, so a round without
-shared cells is a legal routing. The nets still sharing at the end are taken out and left to
-the strict router with rip-up (``ripup.route_all``) on the grid of the others.
+shared cells is a legal routing. Once settled, every island of the ground pour (``plane``)
+is tied to its largest piece by a track routed the same way, and the rounds settle again
+with the plane fixed (the others move). The nets still sharing at the end are taken out and
+left to the strict router with rip-up (``ripup.route_all``) on the grid of the others.
 """
 
 from __future__ import annotations
@@ -27,9 +29,9 @@ from resolver_circuits.hardware.pcb.router import (
     Route,
     State,
     _Search,
-    _wide_ok,
     footprint,
     via_cells,
+    wide_ok,
 )
 
 ITERATIONS = 40
@@ -73,7 +75,7 @@ def _maps(grid: Grid, usage: _Usage, net: int, wide: bool, present: float) -> Ma
     nets share them (the net's own use is taken out before it is routed again)."""
     base = grid.base
     mine = (base == FREE) | (base == net)
-    ok = _wide_ok(grid, mine, base, net) if wide else mine
+    ok = wide_ok(grid, mine, base, net) if wide else mine
     shared = usage.count.astype(np.float64)
     if wide:
         n = grid.nx
@@ -101,19 +103,8 @@ def _route(grid: Grid, usage: _Usage, job: NetJob, present: float) -> None:
         if tree & pad and not job.plane:
             tree |= pad
             continue
-        found = None
-        for wide in (True, False) if job.wide else (False,):
-            if wide not in searches:
-                searches[wide] = _Search(
-                    grid, job.net, wide, _maps(grid, usage, job.net, wide, present)
-                )
-            search = searches[wide]
-            starts = set(pad) if job.plane else tree
-            starts = {s for s in starts if search.usable[s]} if wide else starts
-            path = search.find(starts, None if job.plane else pad) if starts else None
-            if path is not None:
-                found = (path, wide)
-                break
+        starts = set(pad) if job.plane else tree
+        found = _connect(grid, usage, job, present, searches, starts, None if job.plane else pad)
         if found is None:
             missed += 1
             continue
@@ -130,6 +121,29 @@ def _route(grid: Grid, usage: _Usage, job: NetJob, present: float) -> None:
     usage.routes[job.net] = Route(job.net, tuple(paths))
     usage.missed[job.net] = missed
     usage.place(job.net)
+
+
+def _connect(
+    grid: Grid,
+    usage: _Usage,
+    job: NetJob,
+    present: float,
+    searches: dict[bool, _Search],
+    sources: set[State],
+    targets: frozenset[State] | None,
+) -> tuple[list[State], bool] | None:
+    """One connection of the job, wide when it is a power job and there is room; the path
+    and its width, or None."""
+    for wide in (True, False) if job.wide else (False,):
+        if wide not in searches:
+            maps = _maps(grid, usage, job.net, wide, present)
+            searches[wide] = _Search(grid, job.net, wide, maps)
+        search = searches[wide]
+        starts = {s for s in sources if search.usable[s]} if wide else sources
+        path = search.find(starts, targets) if starts else None
+        if path is not None:
+            return path, wide
+    return None
 
 
 def _rip(grid: Grid, usage: _Usage, net: int) -> None:

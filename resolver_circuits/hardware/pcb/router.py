@@ -95,7 +95,7 @@ def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
     blocker search, ``soft``, may cross other nets' tracks, not their pads, at a price)."""
     own = grid.owner
     mine = (own == FREE) | (own == net)
-    ok = _wide_ok(grid, mine, own, net) if wide else mine
+    ok = wide_ok(grid, mine, own, net) if wide else mine
     step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
     cost = np.where(ok, step, INF)
     if soft:
@@ -104,7 +104,7 @@ def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
     return Maps(ok, via_cells(grid, mine), cost)
 
 
-def _wide_ok(grid: Grid, mine: Bools, own: npt.NDArray[np.int32], net: int) -> Bools:
+def wide_ok(grid: Grid, mine: Bools, own: npt.NDArray[np.int32], net: int) -> Bools:
     """Where a wide track's centre may go: its cell and its halo (the four neighbours) free
     of other nets, and the stricter wide keep-out of other nets' pads."""
     loose = mine | (own == BLOCKED)
