@@ -7,7 +7,9 @@ Boards: the four built-ins, seeded random routings for n = 2..8 (``core.samples`
 Carlo), then laid out (``board_layout.layout_board``) and checked (``pcbnew_edge``); the
 table gives parts, board size, the factor of the placement gaps the first complete routing
 needed (``board_layout.SPREADS``), routing time (pure Python), KiCad time (zone fill, DRC,
-plots), nets left unrouted, KiCad's DRC errors and unconnected items.
+plots), nets left unrouted, KiCad's DRC errors and unconnected items. Times are wall
+clock with the CPU time in brackets (this process's for place and route, the pcbnew
+subprocess's for KiCad): on a shared, loaded machine the CPU time is what an idle one takes.
 
 The baseline in the same run is the build alone (``circuit.compile.build`` plus the KiCad
 netlist/schematic writers: ``drawing_files``), so the ratio says what ``--pcb`` adds.
@@ -19,6 +21,7 @@ Run: ``PYTHONPATH=. .venv/bin/python benchmarks/bench_pcb.py`` (``--only fully-c
 from __future__ import annotations
 
 import argparse
+import resource
 import time
 
 import numpy as np
@@ -66,20 +69,25 @@ def board_options(spec: Spec) -> CircuitOptions:
     return spec.circuit.overridden(input_buffers=True, opamp="tl07x", opamp_grade="TL074C")
 
 
+def _children_cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def measure(name: str, spec: Spec, layers: int) -> str:
     t0 = time.perf_counter()
     board = board_of_build(build(spec, options=board_options(spec)), extras=True)
     drawing_files(board)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     layout = layout_board(board, layers)
-    t2 = time.perf_counter()
+    t2, c2, k2 = time.perf_counter(), time.process_time(), _children_cpu_s()
     checked = run_pcbnew(plan_json(layout), board.name, {})
-    t3 = time.perf_counter()
+    t3, k3 = time.perf_counter(), _children_cpu_s()
     o = layout.outline
     return (
         f"| {name} | {len(layout.placed)} | {o.width_mm:g} x {o.height_mm:g} | "
-        f"{layout.spread:g} | {t1 - t0:.1f} | "
-        f"{t2 - t1:.1f} | {t3 - t2:.1f} | {(t3 - t1) / (t1 - t0):.1f} | "
+        f"{layout.spread:g} | {t1 - t0:.1f} | {t2 - t1:.1f} ({c2 - c1:.1f}) | "
+        f"{t3 - t2:.1f} ({k3 - k2:.1f}) | {(t3 - t1) / (t1 - t0):.1f} | "
         f"{len(layout.routing.unrouted)} | {checked.drc_errors} | {checked.unconnected} |"
     )
 
@@ -91,7 +99,8 @@ def main() -> None:
     parser.add_argument("--layers", type=int, default=2, choices=(2, 4))
     args = parser.parse_args()
     print(
-        "| board | parts | mm | gaps x | build s (baseline) | place+route s | KiCad s | "
+        "| board | parts | mm | gaps x | build s (baseline) | place+route s (CPU s) | "
+        "KiCad s (CPU s) | "
         "pcb / build | unrouted nets | DRC errors | unconnected |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
