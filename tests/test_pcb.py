@@ -225,7 +225,7 @@ def test_the_same_spec_gives_a_byte_identical_board(built: Path) -> None:
 
 @pytest.mark.slow
 @pytest.mark.pcb
-def test_four_layers_add_two_inner_ground_planes(tmp_path: Path) -> None:
+def test_four_layers_add_two_inner_ground_planes() -> None:
     pcb = pcb_of(_board(BOARD), layers=4)
     names = set(zipfile.ZipFile(io.BytesIO(pcb.files[f"{BOARD}-fab.zip"])).namelist())
     assert {f"{BOARD}-In1_Cu.gbr", f"{BOARD}-In2_Cu.gbr"} <= names
@@ -234,3 +234,35 @@ def test_four_layers_add_two_inner_ground_planes(tmp_path: Path) -> None:
     report = pcb.files[f"{BOARD}-drc.rpt"].decode()
     assert _error_kinds(report) == set() and _unconnected(report) == 0
     assert pcb.complete
+
+
+@pytest.mark.slow
+def test_a_board_left_unrouted_is_said_in_one_line_and_exits_3(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The command's answer to a routing that leaves nets (the router stubbed to leave one,
+    KiCad's part stubbed): one line with the count, the placed board still written, exit 3."""
+    from dataclasses import replace
+
+    from resolver_circuits.hardware.pcb import pcb_files
+    from resolver_circuits.hardware.pcb.board_layout import Layout, layout_board
+    from resolver_circuits.hardware.pcb.routing import Routing
+
+    def unfinished(board: Board, layers: int = 2) -> Layout:
+        layout = layout_board(board, layers)
+        return replace(layout, routing=Routing(layout.routing.tracks, (), ("n_x",)))
+
+    def checked(plan: str, name: str, extra: dict[str, str]) -> pcbnew_edge.Checked:
+        return pcbnew_edge.Checked({f"{name}.kicad_pcb": plan.encode()}, 0, 0, 1)
+
+    monkeypatch.setattr(pcb_files, "layout_board", unfinished)
+    monkeypatch.setattr(pcb_files, "run_pcbnew", checked)
+    monkeypatch.setattr(pcb_files, "require_pcbnew", lambda: None)
+    monkeypatch.setattr("resolver_circuits.commands.build.require_pcbnew", lambda: None)
+    out = tmp_path / "out"
+    assert main(["build", BOARD, "-o", str(out), "--pcb", "--grade", "TL074C"]) == 3
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("pcb ")]
+    assert lines == [
+        f"pcb {BOARD}: 1 nets left unrouted; KiCad DRC 0 errors, 1 unconnected items, 0 warnings"
+    ]
+    assert (out / f"{BOARD}.kicad_pcb").exists()
