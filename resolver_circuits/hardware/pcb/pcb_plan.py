@@ -11,6 +11,7 @@ from resolver_circuits.hardware.pcb.route_grid import (
     VIA_DRILL_MM,
     VIA_MM,
 )
+from resolver_circuits.hardware.pcb.silk import designator_positions
 from resolver_circuits.jsontext import canonical_json
 
 ZONE_CLEARANCE_MM = 0.3
@@ -23,7 +24,9 @@ def _zones(layers: int) -> list[str]:
 
 
 def _footprints(layout: Layout) -> list[dict[str, object]]:
-    """Each part (library, position, turn, pad nets), then the mounting holes."""
+    """Each part (library, position, turn, designator position, pad nets), then the
+    mounting holes."""
+    refs = designator_positions(layout.placed, layout.outline)
     footprints: list[dict[str, object]] = [
         {
             "ref": p.part.designator,
@@ -32,6 +35,7 @@ def _footprints(layout: Layout) -> list[dict[str, object]]:
             "x": p.x_mm,
             "y": p.y_mm,
             "rotation": p.rotation_deg,
+            "ref_at": list(refs[p.part.designator]),
             "pads": {pin.number: pin.net for pin in p.part.pins},
         }
         for p in layout.placed

@@ -39,8 +39,14 @@ def add_footprints(board, plan, nets):
         fp.SetValue(f["value"])
         fp.SetPosition(point(f["x"], f["y"]))
         fp.SetOrientationDegrees(f["rotation"])
+        ref = fp.Reference()
         if f["lib"].startswith("MountingHole:"):
-            fp.Reference().SetVisible(False)  # "H1" at the board's corner: clipped, not needed
+            ref.SetVisible(False)  # "H1" at the board's corner: clipped, not needed
+        # 0.8 mm text, 0.15 mm stroke: a common fab minimum, still readable; less overlap
+        ref.SetTextSize(pcbnew.wxSize(int(0.8 * MM), int(0.8 * MM)))
+        ref.SetTextThickness(int(0.15 * MM))
+        if "ref_at" in f:  # beside the part, clear of other designators and pads
+            ref.SetPosition(point(*f["ref_at"]))
         board.Add(fp)
         for pad in fp.Pads():
             net = f["pads"].get(pad.GetNumber())
