@@ -84,6 +84,22 @@ def test_decoupling_capacitors_sit_within_3_mm_of_their_power_pins(name: str) ->
         assert gap <= DECOUPLING_MM, (cap.part.designator, gap)
 
 
+def test_designators_overlap_no_other_designator_and_no_pad() -> None:
+    from resolver_circuits.hardware.pcb.footprints import Box
+    from resolver_circuits.hardware.pcb.silk import _text_box, designator_positions
+
+    placed = tuple(_placed(_board("one-dof")))
+    outline = Box(-20.0, -20.0, 200.0, 200.0)  # room all round: no place is outside
+    at = designator_positions(placed, outline)
+    boxes = {ref: _text_box(x, y, ref) for ref, (x, y) in at.items()}
+    refs = sorted(boxes)
+    for k, a in enumerate(refs):
+        for b in refs[k + 1 :]:
+            assert not boxes[a].overlaps(boxes[b]), (a, b)
+    pads = [pad.box.moved(p.x_mm, p.y_mm) for p in placed for pad in p.footprint.pads]
+    assert not any(box.overlaps(pad) for box in boxes.values() for pad in pads)
+
+
 def test_connectors_sit_on_their_edges() -> None:
     board = _board("one-dof")
     placed = _placed(board)
