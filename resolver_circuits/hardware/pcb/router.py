@@ -1,6 +1,7 @@
-"""A grid maze router (pure): A* over the two outer layers of a ``Grid``, net by net, each
-multi-pad net grown as a tree from its first pad; a power connection that finds no room for
-a wide track is routed narrow.
+"""A grid maze router (pure): A* over the two outer layers of a ``Grid``, each multi-pad net
+grown as a tree from its first pad; a power connection that finds no room for a wide track
+is routed narrow. The searches of the strict router (``ripup``: other nets' copper is a
+wall) and of negotiated congestion (``negotiate``: it has a price) differ only in their maps.
 
 Each search first turns the grid into its net's cost map with whole-array numpy operations
 (what entering each (layer, cell) costs, infinite where another net's copper is, plus the
@@ -57,8 +58,8 @@ class NetJob:
     plane: bool = False
     """A net of the ground plane: each front-only pad gets a via to the bottom zone."""
     tie: bool = False
-    """The plane net again, after the signals: tracks joining its pads where there is room
-    (so an island of the pour cannot leave a pad alone); what it misses is no failure."""
+    """The plane net again, after the signals: every island of its pour tied to the largest
+    piece (``plane``, ``ripup``); an island left is a failure of the plane net."""
 
 
 @dataclass(frozen=True, slots=True)
