@@ -1,4 +1,5 @@
-"""Rip-up and reroute with a congestion history (pure).
+"""Rip-up and reroute with a congestion history (pure): the strict router, for the nets
+negotiated congestion (``negotiate``) left and for the ties of the ground plane.
 
 A connection that finds no path looks for the nets whose tracks stand in its way (a search
 that may cross them at a price), takes them up, routes itself, and queues them again. The
@@ -25,7 +26,7 @@ from resolver_circuits.hardware.pcb.router import (
 MAX_RIPS = 12
 ROUNDS = 3
 HISTORY_STEP = 3.0
-"""What one fight adds to a cell's cost (a step costs 1 on top, 2 on the bottom)."""
+"""What one fight adds to a cell's cost (a step costs 1)."""
 
 
 def blockers(grid: Grid, job: NetJob) -> tuple[set[int], list[State]]:

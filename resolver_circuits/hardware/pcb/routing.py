@@ -155,8 +155,9 @@ def _prim(
 def route_board(
     outline: Box, placed: list[Placed], holes: list[Box], power: frozenset[str], plane: str
 ) -> Routing:
-    """Route every net of a placed board (deterministic: nets in a fixed order); the
-    ``plane`` net's pads get vias into the bottom ground zone instead of tracks."""
+    """Route every net of a placed board (deterministic: nets in a fixed order): negotiated
+    congestion first, the strict router with rip-up for what it leaves and for the ground
+    plane's islands; the ``plane`` net's pads get vias into the bottom ground zone."""
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
     grid = _grid(outline, placed, list(holes), ids)
