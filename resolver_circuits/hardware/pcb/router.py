@@ -1,7 +1,12 @@
-"""A grid maze router (pure): A* over the two outer layers of a ``Grid``, net by net, each
-multi-pad net grown as a tree from its first pad; a power connection that finds no room for
-a wide track is routed narrow. Nets that fail are moved to the front and the board routed
-again (``PASSES`` times), and the pass with the fewest failures is kept.
+"""A grid maze router (pure): A* over the two outer layers of a ``Grid``, each multi-pad net
+grown as a tree from its first pad; a power connection that finds no room for a wide track
+is routed narrow. The searches of the strict router (``ripup``: other nets' copper is a
+wall) and of negotiated congestion (``negotiate``: it has a price) differ only in their maps.
+
+Each search first turns the grid into its net's cost map with whole-array numpy operations
+(what entering each (layer, cell) costs, infinite where another net's copper is, plus the
+grid's congestion history) and the cells where it may drop a via; the A* itself then only
+reads two flat tables. States are flat integers ``layer * cells + index``.
 
 Cells a track may use are never within two cells of the grid's border (the border cells
 are blocked), so neighbour offsets need no bounds checks.
@@ -11,21 +16,32 @@ from __future__ import annotations
 
 import heapq
 import itertools
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from resolver_circuits.hardware.pcb.route_grid import BLOCKED, FREE, LAYERS, Grid
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
 
-VIA_COST = 12
-BOTTOM_COST = 2
-"""Bottom-layer steps cost more: the bottom is the ground plane."""
+from resolver_circuits.hardware.pcb.route_grid import (
+    BLOCKED,
+    FREE,
+    LAYERS,
+    VIA_REACH,
+    Bools,
+    Grid,
+)
+
+VIA_COST = 8
+BOTTOM_COST = 1
+"""A bottom-layer step costs as much as a top one: the bottom is the ground plane, but the
+top pour and the vias of every ground pad stitch its pieces together, and a board whose
+signals keep to the top does not route (fully-coupled: 7 nets left at 2, 1 at 1 with
+``VIA_COST`` 8 and 1.5 times the gaps)."""
 GREED = 1.5
 """Weight of the A* heuristic (> 1: faster, paths a little longer than the shortest)."""
-PASSES = 1
 SOFT_COST = 30
 """What crossing another net's track costs the blocker search."""
-MAX_EXPANSIONS = 80_000
-"""A search that expands more cells than this gives up (the connection is left over)."""
+INF = float("inf")
 
 State = tuple[int, int]
 """(layer, cell index)."""
@@ -42,8 +58,8 @@ class NetJob:
     plane: bool = False
     """A net of the ground plane: each front-only pad gets a via to the bottom zone."""
     tie: bool = False
-    """The plane net again, after the signals: tracks joining its pads where there is room
-    (so an island of the pour cannot leave a pad alone); what it misses is no failure."""
+    """The plane net again, after the signals: every island of its pour tied to the largest
+    piece (``plane``, ``ripup``); an island left is a failure of the plane net."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,144 +70,224 @@ class Route:
     paths: tuple[tuple[tuple[State, ...], bool], ...]
 
 
+def _shifted(mask: Bools, offset: int) -> Bools:
+    """``out[..., i] = mask[..., i + offset]`` (wrapping: only border cells wrap, blocked)."""
+    return np.roll(mask, -offset, axis=-1)
+
+
+def _box(targets: frozenset[State], nx: int) -> tuple[int, int, int, int]:
+    xs, ys = [i % nx for _, i in targets], [i // nx for _, i in targets]
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+def _h(box: tuple[int, int, int, int] | None, i: int, nx: int) -> float:
+    """Weighted steps from cell ``i`` to the targets' bounding box (0 for the plane search)."""
+    if box is None:
+        return 0.0
+    iy, ix = divmod(i, nx)
+    x0, x1, y0, y1 = box
+    dx = x0 - ix if ix < x0 else (ix - x1 if ix > x1 else 0)
+    dy = y0 - iy if iy < y0 else (iy - y1 if iy > y1 else 0)
+    return GREED * (dx + dy)
+
+
+def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
+    """A net's maps on the grid as it is now: cells taken by another net are walls (the
+    blocker search, ``soft``, may cross other nets' tracks, not their pads, at a price)."""
+    own = grid.owner
+    mine = (own == FREE) | (own == net)
+    ok = wide_ok(grid, mine, own, net) if wide else mine
+    step = np.array([1.0, BOTTOM_COST])[:, None] + grid.history
+    cost = np.where(ok, step, INF)
+    if soft:
+        crossable = ~mine & ((grid.base == FREE) | (grid.base == net)) & (own >= 0)
+        cost = np.where(crossable, step + SOFT_COST, cost)
+    return Maps(ok, via_cells(grid, mine), cost)
+
+
+def wide_ok(grid: Grid, mine: Bools, own: npt.NDArray[np.int32], net: int) -> Bools:
+    """Where a wide track's centre may go: its cell and its halo (the four neighbours) free
+    of other nets, and the stricter wide keep-out of other nets' pads."""
+    loose = mine | (own == BLOCKED)
+    ok = mine & ((grid.wide == FREE) | (grid.wide == net))
+    for s in (-1, 1, -grid.nx, grid.nx):
+        ok &= _shifted(loose, s)
+    return np.asarray(ok, dtype=np.bool_)
+
+
+def via_cells(grid: Grid, mine: Bools) -> Bools:
+    """Cells where a net may drop a via: its 3 x 3 block its own (or free) on both layers,
+    no pad copper there, no other via within reach."""
+    both = mine[0] & mine[1]
+    n = grid.nx
+    out = both.copy()
+    for dy, dx in itertools.product((-1, 0, 1), repeat=2):
+        out &= _shifted(both, dy * n + dx)
+    return np.asarray(out & ~grid.interior.any(axis=0) & (grid.via_near == 0), dtype=np.bool_)
+
+
+@dataclass(frozen=True, slots=True)
+class Maps:
+    """What a search reads: where the net may step (``usable``), where it may drop a via,
+    and what entering each (layer, cell) costs (infinite where it may not)."""
+
+    usable: Bools
+    via: Bools
+    cost: npt.NDArray[np.float64]
+    via_cost: npt.NDArray[np.float64] | None = None
+    """What a via costs by cell (``VIA_COST`` everywhere when None)."""
+
+
 class _Search:
-    """The A* of one net on one grid (the grid's owners change between nets)."""
+    """The A* of one net on fixed maps (valid for the net's next connections as long as
+    only its own copper was added: ``commit`` keeps its via cells up to date)."""
 
-    def __init__(self, grid: Grid, net: int, wide: bool, soft: bool = False) -> None:
-        self.grid, self.net, self.wide, self.soft = grid, net, wide, soft
+    def __init__(self, grid: Grid, net: int, wide: bool, maps: Maps) -> None:
+        self.grid, self.net, self.wide = grid, net, wide
         n = grid.nx
+        self.cells = grid.cells
         self.steps = (-1, 1, -n, n)
-        self.via_near = tuple(dy * n + dx for dy in range(-2, 3) for dx in range(-2, 3))
-        self.block3 = tuple(dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1))
+        self.via = bytearray(maps.via.tobytes())
+        self.cost: list[float] = maps.cost.ravel().tolist()
+        vc = maps.via_cost
+        self.via_cost: list[float] = [float(VIA_COST)] * self.cells if vc is None else vc.tolist()
+        self.usable = maps.usable
+        self.passable = maps.cost < INF
+        self.via_mask = np.frombuffer(self.via, dtype=np.bool_)
+        self.labels: np.ndarray | None = None
 
-    def usable(self, layer: int, index: int) -> bool:
-        row = self.grid.owner[layer]
-        o = row[index]
-        if o != FREE and o != self.net:
-            return False
-        if not self.wide:
-            return True
-        w = self.grid.wide[layer][index]
-        if w != FREE and w != self.net:
-            return False
-        return all(row[index + s] in (FREE, BLOCKED, self.net) for s in self.steps)
+    def _components(self) -> np.ndarray:
+        """Connected components of the passable states, by flat state (front, then back): a
+        middle sheet of the via cells joins the two layers where a via may go."""
+        if self.labels is None:
+            ny, nx = self.grid.ny, self.grid.nx
+            stack = np.stack([self.passable[0], self.via_mask, self.passable[1]])
+            labels, _ = ndimage.label(stack.reshape(3, ny, nx))
+            self.labels = labels.reshape(3, -1)[[0, 2]].ravel()
+        return self.labels
 
-    def via_ok(self, index: int) -> bool:
-        grid = self.grid
-        if index in grid.interior[0] or index in grid.interior[1]:
-            return False
-        if any(index + k in grid.vias for k in self.via_near):
-            return False
-        return all(
-            grid.owner[layer][index + k] in (FREE, self.net)
-            for layer in range(LAYERS)
-            for k in self.block3
-        )
-
-    def heuristic(self, targets: frozenset[State] | None) -> Callable[[int], float]:
-        """Steps to the targets' bounding box, weighted (0 for the plane search)."""
+    def reachable(self, sources: set[State], targets: frozenset[State] | None) -> bool:
+        """Whether any path joins the sources to the targets (to a via when None)."""
+        labels = self._components()
+        cells = self.cells
+        mine = {int(labels[layer * cells + i]) for layer, i in sources} - {0}
         if targets is None:
-            return lambda index: 0.0
-        n = self.grid.nx
-        xs = [t[1] % n for t in targets]
-        ys = [t[1] // n for t in targets]
-        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
-
-        def h(index: int) -> float:
-            iy, ix = divmod(index, n)
-            return GREED * (max(x0 - ix, ix - x1, 0) + max(y0 - iy, iy - y1, 0))
-
-        return h
+            back = labels[cells:][self.via_mask]
+            return bool(mine & set(np.unique(back).tolist()))
+        return bool(mine & {int(labels[layer * cells + i]) for layer, i in targets})
 
     def find(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
         """The cheapest path from any source to any target (to the bottom layer through a
-        via when ``targets`` is None), or None."""
-        h = self.heuristic(targets)
-        cost: dict[State, float] = {}
-        came: dict[State, State | None] = {}
-        heap: list[tuple[float, float, State]] = []
-        for s in sorted(sources):
-            cost[s], came[s] = 0.0, None
-            heapq.heappush(heap, (h(s[1]), 0.0, s))
-        expanded = 0
-        while heap and expanded < MAX_EXPANSIONS:
-            _, g, state = heapq.heappop(heap)
-            if g != cost[state]:
+        via when ``targets`` is None), or None (at once when none can exist)."""
+        if not self.reachable(sources, targets):
+            return None
+        cells, nx, cost, via, via_cost = (
+            self.cells,
+            self.grid.nx,
+            self.cost,
+            self.via,
+            self.via_cost,
+        )
+        box = _box(targets, nx) if targets is not None else None
+        goal = None if targets is None else {layer * cells + i for layer, i in targets}
+        best = [INF] * (LAYERS * cells)
+        came: dict[int, int] = {}
+        heap: list[tuple[float, float, int]] = []
+        for layer, i in sorted(sources):
+            s = layer * cells + i
+            best[s], came[s] = 0.0, -1
+            heapq.heappush(heap, (_h(box, i, nx), 0.0, s))
+        while heap:
+            _, g, s = heapq.heappop(heap)
+            if g != best[s]:
                 continue
-            expanded += 1
-            if (state[0] == LAYERS - 1) if targets is None else (state in targets):
-                return self.trace(came, state)
-            for nxt, step in self.moves(state):
-                ng = g + step
-                if ng < cost.get(nxt, 1e18):
-                    cost[nxt], came[nxt] = ng, state
-                    heapq.heappush(heap, (ng + h(nxt[1]), ng, nxt))
+            if (s >= cells) if goal is None else (s in goal):
+                return self._trace(came, s)
+            i = s if s < cells else s - cells
+            for t in (
+                s - 1,
+                s + 1,
+                s - nx,
+                s + nx,
+                (i + cells if s < cells else i) if via[i] else -1,
+            ):
+                if t < 0 or (c := cost[t]) == INF:
+                    continue
+                ng = g + c + (via_cost[i] if t % cells == i else 0.0)
+                if ng < best[t]:
+                    best[t], came[t] = ng, s
+                    heapq.heappush(heap, (ng + _h(box, t % cells, nx), ng, t))
         return None
 
-    def moves(self, state: State) -> list[tuple[State, float]]:
-        layer, index = state
-        step = BOTTOM_COST if layer == LAYERS - 1 else 1
-        if self.soft:
-            return self.soft_moves(layer, index, step)
-        out: list[tuple[State, float]] = [
-            ((layer, index + s), step) for s in self.steps if self.usable(layer, index + s)
-        ]
-        other = LAYERS - 1 - layer
-        if self.usable(other, index) and self.via_ok(index):
-            out.append(((other, index), VIA_COST))
-        return out
-
-    def soft_moves(self, layer: int, index: int, step: float) -> list[tuple[State, float]]:
-        """Moves of the blocker search: other nets' tracks are passable at a price."""
-        out: list[tuple[State, float]] = []
-        for layer_to, k, extra in (
-            *((layer, index + s, step) for s in self.steps),
-            (LAYERS - 1 - layer, index, VIA_COST),
-        ):
-            if k == index and not self.via_ok(index):
-                continue
-            o, b = self.grid.owner[layer_to][k], self.grid.base[layer_to][k]
-            if o in (FREE, self.net):
-                out.append(((layer_to, k), extra))
-            elif b in (FREE, self.net) and o >= 0:
-                out.append(((layer_to, k), extra + SOFT_COST))
-        return out
-
-    @staticmethod
-    def trace(came: dict[State, State | None], end: State) -> list[State]:
+    def _trace(self, came: dict[int, int], end: int) -> list[State]:
         path = [end]
-        while (prev := came[path[-1]]) is not None:
+        while (prev := came[path[-1]]) >= 0:
             path.append(prev)
-        return path[::-1]
+        return [divmod(s, self.cells) for s in reversed(path)]
 
     def commit(self, path: list[State]) -> None:
-        """Mark a path's cells, a wide path's halo and each via's block as this net's."""
-        grid, net = self.grid, self.net
-        for (la, a), (lb, _) in itertools.pairwise(path):
-            if la != lb:
-                grid.vias.add(a)
-                grid.net_vias.setdefault(net, set()).add(a)
-                for layer in range(LAYERS):
-                    for k in self.block3:
-                        grid.take(layer, a + k, net)
+        """The path committed to the grid (``commit_path``)."""
+        self.forget_vias(commit_path(self.grid, self.net, self.wide, path))
+
+    def forget_vias(self, vias: list[int]) -> None:
+        """New vias of the net: their surroundings are no longer via cells for this search."""
+        n, r = self.grid.nx, VIA_REACH
+        for a in vias:
+            for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
+                self.via[a + dy * n + dx] = 0
+            self.labels = None
+
+
+def footprint(grid: Grid, wide: bool, path: list[State]) -> tuple[set[State], list[int]]:
+    """The (layer, cell)s a path's copper takes (its cells, a wide path's halo of free
+    cells, each via's 3 x 3 block on both layers) and its via cells."""
+    n = grid.nx
+    block3 = [dy * n + dx for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+    cells: set[State] = set(path)
+    vias = [a for (la, a), (lb, _) in itertools.pairwise(path) if la != lb]
+    for a in vias:
+        cells.update((layer, a + k) for layer in range(LAYERS) for k in block3)
+    if wide:
         for layer, index in path:
+            for s in (-1, 1, -n, n):
+                if grid.base[layer, index + s] == FREE:
+                    cells.add((layer, index + s))
+    return cells, vias
+
+
+def commit_path(grid: Grid, net: int, wide: bool, path: list[State]) -> list[int]:
+    """Mark a path's copper as the net's on the grid (halo cells only where still free);
+    returns its vias."""
+    cells, vias = footprint(grid, wide, path)
+    on_path = set(path)
+    for a in vias:
+        grid.add_via(a, net)
+    for layer, index in sorted(cells):
+        if not wide or (layer, index) in on_path or grid.owner[layer, index] == FREE:
             grid.take(layer, index, net)
-            if self.wide:
-                for s in self.steps:
-                    if grid.owner[layer][index + s] == FREE:
-                        grid.take(layer, index + s, net)
+    return vias
 
 
 def _connect(
-    grid: Grid, job: NetJob, sources: set[State], targets: frozenset[State] | None
+    grid: Grid,
+    job: NetJob,
+    sources: set[State],
+    targets: frozenset[State] | None,
+    searches: dict[bool, _Search],
 ) -> tuple[list[State], bool] | None:
-    """One connection, wide when the job is and there is room, else narrow; committed."""
+    """One connection, wide when the job is and there is room, else narrow; committed.
+    ``searches`` keeps the job's searches between its connections (by width)."""
     for wide in (True, False) if job.wide else (False,):
-        search = _Search(grid, job.net, wide)
-        starts = {s for s in sources if search.usable(*s)} if wide else sources
+        search = searches.get(wide) or _Search(
+            grid, job.net, wide, strict_maps(grid, job.net, wide)
+        )
+        searches[wide] = search
+        starts = {s for s in sources if search.usable[s]} if wide else sources
         path = search.find(starts, targets) if starts else None
         if path is not None:
             search.commit(path)
+            for other in [k for k in searches if k != wide]:
+                del searches[other]
             return path, wide
     return None
 
@@ -199,30 +295,39 @@ def _connect(
 def route_net(grid: Grid, job: NetJob) -> tuple[Route, int]:
     """One net on the grid (committed as it goes): the route and how many of its pads it
     could not reach (for a plane net, pads left without a via)."""
+    if job.plane:
+        return _route_plane(grid, job)
     paths: list[tuple[tuple[State, ...], bool]] = []
     missed = 0
-    if job.plane:
-        for pad in job.pads:
-            if any(layer == LAYERS - 1 for layer, _ in pad):
-                continue
-            found = _connect(grid, job, set(pad), None)
-            if found is None:
-                others = frozenset().union(*(p for p in job.pads if p is not pad))
-                found = _connect(grid, job, set(pad), others)
-            if found is None:
-                missed += 1
-            else:
-                paths.append((tuple(found[0]), found[1]))
-        return Route(job.net, tuple(paths)), missed
+    searches: dict[bool, _Search] = {}
     tree = set(job.pads[0])
     for pad in job.pads[1:]:
         if tree & pad:
             tree |= pad
             continue
-        found = _connect(grid, job, tree, pad)
+        found = _connect(grid, job, tree, pad, searches)
         if found is None:
             missed += 1
             continue
         paths.append((tuple(found[0]), found[1]))
         tree |= set(found[0]) | pad
+    return Route(job.net, tuple(paths)), missed
+
+
+def _route_plane(grid: Grid, job: NetJob) -> tuple[Route, int]:
+    """A via from each front-only pad of the plane net, else a track to another of its pads."""
+    paths: list[tuple[tuple[State, ...], bool]] = []
+    missed = 0
+    searches: dict[bool, _Search] = {}
+    for pad in job.pads:
+        if any(layer == LAYERS - 1 for layer, _ in pad):
+            continue
+        found = _connect(grid, job, set(pad), None, searches)
+        if found is None:
+            others = frozenset().union(*(p for p in job.pads if p is not pad))
+            found = _connect(grid, job, set(pad), others, searches)
+        if found is None:
+            missed += 1
+        else:
+            paths.append((tuple(found[0]), found[1]))
     return Route(job.net, tuple(paths)), missed

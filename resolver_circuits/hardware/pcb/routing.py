@@ -4,9 +4,11 @@ with two or more pads, the passes of the maze router, and its paths as tracks an
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 
 from resolver_circuits.hardware.pcb.footprints import Box
+from resolver_circuits.hardware.pcb.negotiate import negotiate
 from resolver_circuits.hardware.pcb.placement import Placed
 from resolver_circuits.hardware.pcb.ripup import route_all
 from resolver_circuits.hardware.pcb.route_grid import (
@@ -16,9 +18,11 @@ from resolver_circuits.hardware.pcb.route_grid import (
     TRACK_MM,
     Grid,
 )
-from resolver_circuits.hardware.pcb.router import PASSES, NetJob, Route
+from resolver_circuits.hardware.pcb.router import NetJob, Route
 
 HOLE_KEEP_MM = 0.8
+CORE = 0.7
+"""Below 1/sqrt(2): the core of a round pad's box lies inside the circle."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,14 +89,11 @@ def _jobs(
             pad = p.footprint.pad(pin.number)
             box = pad.box.moved(p.x_mm, p.y_mm)
             cells = frozenset(
-                (layer, index)
-                for layer in _layers(pad.through)
-                for index, d in grid.cells_near(box, 1e-9)
-                if d == 0.0
+                (layer, index) for layer in _layers(pad.through) for index in _terminals(grid, box)
             )
             pads.setdefault(pin.net, []).append(cells)
     jobs = [
-        NetJob(ids[net], net in power, tuple(found), net == plane)
+        NetJob(ids[net], net in power, _prim(grid, found), net == plane)
         for net, found in pads.items()
         if len(found) > 1 and net != plane
     ]
@@ -107,26 +108,63 @@ def _jobs(
     ]
 
 
+def _core(box: Box) -> Box:
+    """The middle of a pad's box, ``CORE`` of its size: inside the pad whatever its shape
+    (a round pad's corners are not copper, nor a rounded rectangle's), so that a track
+    ending on one of its cells ends on copper."""
+    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    hx, hy = box.width_mm * CORE / 2, box.height_mm * CORE / 2
+    return Box(cx - hx, cy - hy, cx + hx, cy + hy)
+
+
+def _terminals(grid: Grid, box: Box) -> list[int]:
+    """The cells a track may end on in a pad: those in its core, else the one nearest its
+    centre."""
+    core = [i for i, d in grid.cells_near(_core(box), 1e-9) if d == 0.0]
+    if core:
+        return core
+    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    inside = [i for i, d in grid.cells_near(box, 1e-9) if d == 0.0]
+    return [min(inside, key=lambda i: (math.dist(grid.point(i), (cx, cy)), i))]
+
+
+def _centre(grid: Grid, pad: frozenset[tuple[int, int]]) -> tuple[float, float]:
+    cells = [divmod(i, grid.nx) for _, i in pad]
+    return sum(c[1] for c in cells) / len(cells), sum(c[0] for c in cells) / len(cells)
+
+
+def _prim(
+    grid: Grid, pads: list[frozenset[tuple[int, int]]]
+) -> tuple[frozenset[tuple[int, int]], ...]:
+    """A net's pads in the order a minimum spanning tree (Manhattan, from the first pad)
+    reaches them, so each connection joins the tree where it is nearest."""
+    centres = [_centre(grid, p) for p in pads]
+    order = [0]
+    gap = [abs(c[0] - centres[0][0]) + abs(c[1] - centres[0][1]) for c in centres]
+    left = set(range(1, len(pads)))
+    while left:
+        k = min(left, key=lambda j: (gap[j], j))
+        left.remove(k)
+        order.append(k)
+        for j in left:
+            d = abs(centres[j][0] - centres[k][0]) + abs(centres[j][1] - centres[k][1])
+            gap[j] = min(gap[j], d)
+    return tuple(pads[k] for k in order)
+
+
 def route_board(
     outline: Box, placed: list[Placed], holes: list[Box], power: frozenset[str], plane: str
 ) -> Routing:
-    """Route every net of a placed board (deterministic: nets in a fixed order); the
-    ``plane`` net's pads get vias into the bottom ground zone instead of tracks."""
+    """Route every net of a placed board (deterministic: nets in a fixed order): negotiated
+    congestion first, the strict router with rip-up for what it leaves and for the ground
+    plane's islands; the ``plane`` net's pads get vias into the bottom ground zone."""
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
-    order: list[NetJob] | None = None
-    best: tuple[list[Route], list[NetJob], Grid] | None = None
-    for _ in range(PASSES):
-        grid = _grid(outline, placed, list(holes), ids)
-        jobs = order or _jobs(grid, placed, ids, power, plane)
-        routes, failed = route_all(grid, jobs)
-        if best is None or len(failed) < len(best[1]):
-            best = (routes, failed, grid)
-        if not failed:
-            break
-        order = failed + [j for j in jobs if j not in failed]
-    assert best is not None
-    return _tracks(best[0], best[1], best[2], names)
+    grid = _grid(outline, placed, list(holes), ids)
+    jobs = _jobs(grid, placed, ids, power, plane)
+    kept, _ = negotiate(grid, [j for j in jobs if not j.tie])
+    routes, failed = route_all(grid, jobs, kept)
+    return _tracks(routes, failed, grid, names)
 
 
 def _tracks(routes: list[Route], failed: list[NetJob], grid: Grid, names: list[str]) -> Routing:
