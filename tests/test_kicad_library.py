@@ -8,10 +8,14 @@ import pytest
 
 from resolver_circuits.hardware.kicad.library import VENDORED, catalogue_symbols, vendored_text
 from resolver_circuits.parts.connectors import (
+    BOX_PAIRS,
+    MAX_BOX_PAIRS,
     MAX_HEADER_PINS,
     POWER_TERMINAL,
     REVERSE_POLARITY,
     TEST_POINT,
+    box_header,
+    box_pairs,
     pin_header,
 )
 from resolver_circuits.parts.diodes import DIODES
@@ -27,6 +31,7 @@ CATALOGUE = [
     REVERSE_POLARITY,
     TEST_POINT,
     *(pin_header(k) for k in range(2, MAX_HEADER_PINS + 1)),
+    *(box_header(2 * k) for k in BOX_PAIRS),
 ]
 
 
@@ -51,6 +56,16 @@ def test_catalogue_parts_have_their_pins_on_symbol_and_footprint(part: object) -
     pads = footprint_pads(part.footprint)
     assert pads is not None, part.footprint
     assert set(part.pins) <= pads and set(part.pins) <= set(official_pins(part.symbol))
+
+
+def test_every_signal_count_gets_a_box_header_kicad_has() -> None:
+    """2 x 9 has no KiCad footprint: 9 signals get a 2 x 10 header, its spare pair grounded."""
+    for needed in range(1, MAX_BOX_PAIRS + 1):
+        pairs = box_pairs(needed)
+        assert pairs >= needed and pairs in BOX_PAIRS
+        assert not any(needed <= p < pairs for p in BOX_PAIRS)
+        assert footprint_pads(box_header(2 * pairs).footprint) is not None
+    assert box_pairs(9) == 10
 
 
 def test_diode_pins_are_anode_then_cathode() -> None:

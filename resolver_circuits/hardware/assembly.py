@@ -38,11 +38,11 @@ from resolver_circuits.hardware.interfaces import extra as _extra
 from resolver_circuits.jsontext import canonical_json
 from resolver_circuits.parts.connectors import (
     MAX_BOX_PAIRS,
-    MIN_BOX_PAIRS,
     POWER_TERMINAL,
     REVERSE_POLARITY,
     TEST_POINT,
     box_header,
+    box_pairs,
 )
 from resolver_circuits.parts.passives import BULK_10U
 
@@ -169,7 +169,7 @@ def _headers(counts: Counter, signals: tuple[str, ...], what: str, pairs: int) -
     chunks = [signals[k : k + MAX_BOX_PAIRS] for k in range(0, len(signals), MAX_BOX_PAIRS)]
     out = []
     for chunk in chunks:
-        wanted = max(len(chunk), pairs, MIN_BOX_PAIRS)
+        wanted = box_pairs(max(len(chunk), pairs))
         nets = tuple(
             n for net in (*chunk, *[GROUND] * (wanted - len(chunk))) for n in (net, GROUND)
         )
@@ -185,11 +185,14 @@ def _outputs(circuit: Circuit) -> tuple[str, ...]:
 
 def _connectors(circuit: Circuit, counts: Counter) -> list[Extra]:
     """The input header (delta as delta_ext: the jumper chooses), the output header with
-    driver-enable last (one pair more than the inputs when they would match, so the plugs
+    driver-enable last (a size larger than the inputs' when they would match, so the plugs
     cannot be swapped), and the power terminal."""
     inputs = tuple(DELTA_EXT if n == BIAS_PIN else n for n in circuit.interface.input_names)
     outputs = (*_outputs(circuit), DRIVER_EN)
-    pairs = len(inputs) + 1 if len(outputs) == len(inputs) else 0
+    same_size = box_pairs(min(len(outputs), MAX_BOX_PAIRS)) == box_pairs(
+        min(len(inputs), MAX_BOX_PAIRS)
+    )
+    pairs = box_pairs(min(len(inputs), MAX_BOX_PAIRS)) + 1 if same_size else 0
     return [
         *_headers(counts, inputs, "input", 0),
         *_headers(counts, outputs, "output", pairs),

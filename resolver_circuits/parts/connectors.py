@@ -76,10 +76,21 @@ def box_header(pins: int) -> CatalogPart:
     )
 
 
-MIN_BOX_PAIRS = 3
-"""The shortest box header (2 x 3: KiCad's IDC footprints start there)."""
-MAX_BOX_PAIRS = 20
+BOX_PAIRS = (3, 4, 5, 6, 7, 8, 10, 12, 13, 15, 17, 20)
+"""The 2-row box header sizes the board uses: those KiCad 6's ``Connector_IDC`` library has a
+vertical footprint for (``IDC-Header_2xNN_P2.54mm_Vertical``; there is no 2 x 9, 2 x 11, ...)."""
+MIN_BOX_PAIRS = BOX_PAIRS[0]
+"""The shortest box header (2 x 3)."""
+MAX_BOX_PAIRS = BOX_PAIRS[-1]
 """The longest box header the board uses (2 x 20); longer pin lists are split over several."""
+
+
+def box_pairs(needed: int) -> int:
+    """The smallest header size of ``BOX_PAIRS`` with at least ``needed`` pairs (spare pairs
+    are grounded)."""
+    return next(p for p in BOX_PAIRS if p >= needed)
+
+
 REVERSE_POLARITY_DROP_V = (0.2, 0.5)
 """The B140's forward drop at the board's supply current (tens of mA): about 0.2 to 0.5 V
 (from the V_F curve of DS13002 as remembered, unverified); bring-up's rail bands use it."""

@@ -29,9 +29,8 @@ from resolver_circuits.hardware.kicad.sexp import (
 )
 from resolver_circuits.parts.board_parts import BOARD_PARTS
 from resolver_circuits.parts.connectors import (
-    MAX_BOX_PAIRS,
+    BOX_PAIRS,
     MAX_HEADER_PINS,
-    MIN_BOX_PAIRS,
     POWER_TERMINAL,
     REVERSE_POLARITY,
     TEST_POINT,
@@ -197,7 +196,7 @@ def catalogue_symbols() -> tuple[str, ...]:
     names |= {d.symbol for d in DIODES.values()} | {c.symbol for c in CAPACITORS.values()}
     names |= {p.symbol for p in (POWER_TERMINAL, REVERSE_POLARITY, TEST_POINT)}
     names |= {pin_header(k).symbol for k in range(2, MAX_HEADER_PINS + 1)}
-    names |= {box_header(2 * k).symbol for k in range(MIN_BOX_PAIRS, MAX_BOX_PAIRS + 1)}
+    names |= {box_header(2 * k).symbol for k in BOX_PAIRS}
     names |= {p.symbol for p in BOARD_PARTS}
     return tuple(sorted(names))
 
