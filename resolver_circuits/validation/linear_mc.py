@@ -27,6 +27,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from resolver_circuits.spice.flat import UnsupportedNetlist
+from resolver_circuits.validation.conduction import (
+    ConductionModel,
+    CriticalPoint,
+    CrossingTable,
+    conduction_model,
+)
 from resolver_circuits.validation.draws import (
     ROOM_C,
     BoardSetup,
@@ -57,27 +64,37 @@ def board_seed(seed: int, index: int) -> np.random.SeedSequence:
 @dataclass(frozen=True)
 class LinearModel:
     """The linear error model of one bench: nominal errors (N x tendons, flattened) and slopes
-    (P, N x tendons), % FS per unit of each parameter."""
+    (P, N x tendons), % FS per unit of each parameter; at the critical points near a crossing,
+    the errors of the conduction pattern each board takes (``validation.conduction``)."""
 
     nominal_pct_fs: FloatArray
     slopes: FloatArray
     shape: tuple[int, int]
+    crossings: CrossingTable | None = None
 
     @classmethod
-    def of(cls, sensitivities: Sensitivities) -> LinearModel:
+    def of(
+        cls, sensitivities: Sensitivities, critical: tuple[CriticalPoint, ...] = ()
+    ) -> LinearModel:
         e0 = np.nan_to_num(sensitivities.nominal_pct_fs, nan=np.inf)
         slopes = sensitivities.slopes
-        return cls(e0.ravel(), slopes.reshape(len(slopes), -1), (e0.shape[0], e0.shape[1]))
+        table = CrossingTable.of(critical, e0.shape[1], len(slopes)) if critical else None
+        return cls(e0.ravel(), slopes.reshape(len(slopes), -1), (e0.shape[0], e0.shape[1]), table)
+
+    def _flat(self, values: FloatArray) -> FloatArray:
+        flat = values @ self.slopes
+        flat += self.nominal_pct_fs
+        if self.crossings is not None:
+            self.crossings.apply(values, flat)
+        return flat
 
     def errors(self, values: FloatArray) -> FloatArray:
         """Signed errors (B, N, tendons) of boards with values (B, P), % FS."""
-        flat = values @ self.slopes + self.nominal_pct_fs
-        return flat.reshape(len(values), *self.shape)
+        return self._flat(values).reshape(len(values), *self.shape)
 
     def scores(self, values: FloatArray) -> FloatArray:
         """Each board's max |error| over points and outputs, % FS (B,)."""
-        flat = values @ self.slopes
-        flat += self.nominal_pct_fs
+        flat = self._flat(values)
         np.abs(flat, out=flat)
         return flat.max(axis=1) if flat.shape[1] else np.zeros(len(values))
 
@@ -232,27 +249,57 @@ def values_key(bench: Bench) -> str:
     return digest.hexdigest()
 
 
+@dataclass(frozen=True)
+class BenchModel:
+    """A bench's linear model and the sensitivities it came from.
+
+    Attributes:
+        model: the linear model; sensitivities: every point in its nominal pattern.
+        method: ``numpy`` (``validation.conduction``, per conduction state) or ``ngspice``
+            (finite differences, ``validation.sensitivity``: a netlist outside the DC subset).
+        critical_points: points near a crossing modelled per conduction pattern.
+    """
+
+    model: LinearModel
+    sensitivities: Sensitivities
+    method: str
+    critical_points: int
+
+
+def bench_model(bench: Bench, jobs: int = 2, scheduler: str | None = None) -> BenchModel:
+    """The bench's model: per conduction state in numpy, or in ngspice when the netlist is
+    outside the DC subset."""
+    try:
+        found: ConductionModel = conduction_model(bench)
+    except UnsupportedNetlist:
+        measured = measured_sensitivities(bench, jobs, scheduler)
+        return BenchModel(LinearModel.of(measured), measured, "ngspice", 0)
+    sensitivities = Sensitivities(found.nominal_pct_fs, found.slopes, 0)
+    model = LinearModel.of(sensitivities, found.critical)
+    return BenchModel(model, sensitivities, "numpy", len(found.critical))
+
+
 @dataclass
 class SharedWork:
-    """What the candidates of one part choice share: sensitivities by the circuit's values
-    (``values_key``), measured once each in ngspice, and the boards' unit draws.
+    """What the candidates of one part choice share: models by the circuit's values
+    (``values_key``), found once each, and the boards' unit draws.
 
     Attributes:
         jobs, scheduler: how the ngspice boards run (``montecarlo.board_errors``).
-        found: key -> sensitivities measured so far; ngspice_boards: boards run for them.
+        found: key -> the bench models found so far; ngspice_boards: boards run for them.
         draws: the unit draws of the boards scored so far.
     """
 
     jobs: int = 2
     scheduler: str | None = None
-    found: dict[str, Sensitivities] = field(default_factory=dict)
+    found: dict[str, BenchModel] = field(default_factory=dict)
     ngspice_boards: int = 0
     draws: DrawCache = field(default_factory=DrawCache)
 
-    def of(self, bench: Bench) -> Sensitivities:
-        """The bench's sensitivities: cached, or measured now."""
+    def of(self, bench: Bench) -> BenchModel:
+        """The bench's model: cached, or found now."""
         key = values_key(bench)
         if key not in self.found:
-            self.found[key] = measured_sensitivities(bench, self.jobs, self.scheduler)
-            self.ngspice_boards += self.found[key].boards
+            self.found[key] = bench_model(bench, self.jobs, self.scheduler)
+            self.ngspice_boards += self.found[key].sensitivities.boards
         return self.found[key]

@@ -152,8 +152,8 @@ def linear_yield(
     """The linear Monte Carlo of one candidate (stopped once its bound is out of reach) and,
     when it passes, the ngspice confirmation; ``fell_back`` is left to the caller."""
     before = shared.ngspice_boards
-    sensitivities = shared.of(bench)
-    model = LinearModel.of(sensitivities)
+    found = shared.of(bench)
+    model, sensitivities = found.model, found.sensitivities
     mc = linear_monte_carlo(
         model,
         bench,

@@ -1,0 +1,283 @@
+"""A bench's sensitivities without ngspice, per conduction state (``spice.mna``).
+
+The board's netlist (the one ngspice runs, ``Bench.netlist``) is flattened (``spice.flat``) and
+solved in numpy in the testbench ngspice sees (supplies, each input through its source
+resistance, the loads): at every point the consistent conduction pattern of every diode, the
+outputs' errors and their slopes per parameter. Which element values a parameter moves, and
+how fast, is read from the netlists of the nominal board and of the board with that parameter
+at ``Parameter.high``: the code that writes ngspice's netlists is the only description used.
+
+Zero crossings: where a point sits near a rectifier's crossing, a drawn board's offsets flip
+its diodes and one linear model does not hold across. A point is *critical* when some diode's
+margin (``spice.mna``) can reach zero within the parameter ranges (a linearised worst case).
+At a critical point the conduction patterns boards take are found by Katzenelson's iteration in
+the linear domain (flip the diodes whose linear margins are negative, take that pattern's
+model, repeat) for ``PROBE_BOARDS`` boards spread over the ranges and the corners that violate
+each margin; each pattern found gets its own linear model. A board then takes, at that point,
+the pattern whose margins its values leave non-negative (``validation.linear_mc``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from resolver_circuits.spice.flat import UnsupportedNetlist, flatten
+from resolver_circuits.spice.mna import MARGIN_TOL_V, DcSystem, Derivative, StateSolution
+from resolver_circuits.validation.draws import ROOM_C
+from resolver_circuits.validation.montecarlo import Bench, FloatArray
+
+PROBE_BOARDS = 256
+MAX_PATTERNS = 8
+PATTERN_STEPS = 12
+
+
+@dataclass(frozen=True)
+class PatternModel:
+    """The linear model of one conduction pattern at one point: errors (T,) and slopes
+    (P, T) in % FS; margins (Dc,) and slopes (P, Dc) of the point's critical diodes, volts."""
+
+    errors_pct_fs: FloatArray
+    slopes: FloatArray
+    margins_v: FloatArray
+    margin_slopes: FloatArray
+
+
+@dataclass(frozen=True)
+class CriticalPoint:
+    """A point near a crossing: its index and the patterns boards take there."""
+
+    point: int
+    patterns: tuple[PatternModel, ...]
+
+
+@dataclass(frozen=True)
+class ConductionModel:
+    """Every point's model in its nominal pattern, and the critical points' other patterns.
+
+    Attributes:
+        nominal_pct_fs: errors of the nominal board (N, T); slopes: (P, N, T).
+        critical: the points where a board can flip a diode, with their patterns.
+    """
+
+    nominal_pct_fs: FloatArray
+    slopes: FloatArray
+    critical: tuple[CriticalPoint, ...]
+
+
+@dataclass(frozen=True)
+class _Setup:
+    system: DcSystem
+    derivatives: tuple[Derivative, ...]
+    inputs_v: FloatArray
+    gain: FloatArray  # % FS per output volt (T,)
+    offset: FloatArray  # -% FS of the reference (N, T)
+    outputs: tuple[int, ...]
+
+
+def _setup(bench: Bench) -> _Setup:
+    iface = bench.circuit.interface
+    zero = np.zeros(len(bench.params))
+    nominal = flatten(bench.netlist(zero, ROOM_C), iface.subckt)
+    loads = {p.lower(): bench.fixture.load_ohm for p in bench.fixture.loaded}
+    system = DcSystem(
+        nominal,
+        {p.lower(): v for p, v in iface.supplies},
+        [p.lower() for p in iface.input_names],
+        {p.lower(): r for p, r in bench.fixture.source_ohm.items()},
+        {p: r for p, r in loads.items() if np.isfinite(r)},
+    )
+    derivatives = []
+    for k, p in enumerate(bench.params):
+        values = zero.copy()
+        values[k] = p.high
+        moved = flatten(bench.netlist(values, ROOM_C), iface.subckt).elements
+        if len(moved) != len(nominal.elements):
+            raise UnsupportedNetlist("a parameter changed the netlist's elements")
+        changes = tuple(
+            (j, (e.value - e0.value) / p.high)
+            for j, (e, e0) in enumerate(zip(moved, nominal.elements, strict=True))
+            if e.value != e0.value
+        )
+        derivatives.append(Derivative(changes))
+    pins = iface.force_pins
+    inputs = np.column_stack([np.asarray(bench.inputs_v[p]) for p in iface.input_names])
+    gain = np.array([p.error_pct_fs(1.0, 0.0) for p in pins])
+    offset = np.column_stack(
+        [p.error_pct_fs(0.0, bench.reference_n[:, k]) for k, p in enumerate(pins)]
+    )
+    outputs = tuple(system.row(p.name) for p in pins)
+    return _Setup(system, tuple(derivatives), inputs, gain, offset, outputs)
+
+
+def conduction_model(bench: Bench) -> ConductionModel:
+    """The bench's conduction model (numpy only).
+
+    Raises:
+        UnsupportedNetlist: the netlist uses an element outside the DC subset, or some point
+            has no consistent conduction pattern (the caller measures in ngspice instead).
+    """
+    s = _setup(bench)
+    _, on, done = s.system.solve(s.inputs_v)
+    if not done.all():
+        raise UnsupportedNetlist(f"no consistent conduction pattern at {int((~done).sum())} points")
+    count, tendons = len(s.inputs_v), len(s.outputs)
+    errors = np.empty((count, tendons))
+    slopes = np.empty((len(s.derivatives), count, tendons))
+    spans = np.array([max(abs(p.low), abs(p.high)) for p in bench.params])
+    critical_points: list[int] = []
+    for pattern, cols in _patterns(on):
+        sol = s.system.sensitivities(s.inputs_v[cols], pattern, s.derivatives)
+        errors[cols], slopes[:, cols] = _errors(s, sol, cols)
+        reach = np.einsum("p,pdk->dk", spans, np.abs(sol.dmargins_v))
+        near = (sol.margins_v - reach < 0).any(axis=0)
+        critical_points += [int(c) for c in cols[near]]
+    critical = tuple(_critical(s, bench, j, on[:, j]) for j in sorted(critical_points))
+    return ConductionModel(errors, slopes, critical)
+
+
+def _patterns(on: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    found, inverse = np.unique(on.T, axis=0, return_inverse=True)
+    return [(p, np.flatnonzero(inverse.ravel() == k)) for k, p in enumerate(found)]
+
+
+def _errors(s: _Setup, sol: StateSolution, cols: np.ndarray) -> tuple[FloatArray, FloatArray]:
+    volts = sol.x[list(s.outputs)].T  # (K, T)
+    errors = volts * s.gain + s.offset[cols]
+    slopes = sol.dx[:, list(s.outputs)].transpose(0, 2, 1) * s.gain
+    return errors, slopes
+
+
+def _probes(bench: Bench, margins: FloatArray, slopes: FloatArray) -> FloatArray:
+    """Boards to find patterns with: uniform in the ranges (seeded), and for each diode
+    whose margin can reach zero the corner that drives it furthest down."""
+    low = np.array([p.low for p in bench.params])
+    high = np.array([p.high for p in bench.params])
+    rng = np.random.default_rng(len(bench.params))
+    boards = [low + (high - low) * rng.random((PROBE_BOARDS, len(low)))]
+    for d in np.flatnonzero(margins - np.abs(slopes).T @ np.maximum(-low, high) < 0):
+        boards.append(np.where(slopes[:, d] > 0, low, high)[None, :])
+    return np.concatenate(boards)
+
+
+def _critical(s: _Setup, bench: Bench, point: int, nominal: np.ndarray) -> CriticalPoint:
+    """The patterns boards take at a critical point (linear-domain flips from the nominal)."""
+    inputs = s.inputs_v[point : point + 1]
+    models: dict[bytes, StateSolution] = {}
+
+    def model(on: np.ndarray) -> StateSolution:
+        key = on.tobytes()
+        if key not in models:
+            models[key] = s.system.sensitivities(inputs, on, s.derivatives)
+        return models[key]
+
+    first = model(nominal)
+    boards = _probes(bench, first.margins_v[:, 0], first.dmargins_v[:, :, 0])
+    state = np.repeat(nominal[None, :], len(boards), axis=0)
+    for _ in range(PATTERN_STEPS):
+        moved = False
+        for key in {row.tobytes() for row in state}:
+            rows = np.flatnonzero([r.tobytes() == key for r in state])
+            sol = model(np.frombuffer(key, dtype=bool).copy())
+            m = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
+            bad = m < -MARGIN_TOL_V
+            state[rows] ^= bad
+            moved |= bool(bad.any())
+        if not moved or len(models) > 4 * MAX_PATTERNS:
+            break
+    consistent = {r.tobytes() for r in state}
+    keys = [k for k in models if k in consistent][:MAX_PATTERNS] or [nominal.tobytes()]
+    sols = [models[k] for k in keys]
+    reach = np.maximum(-np.array([p.low for p in bench.params]), [p.high for p in bench.params])
+    flips = np.zeros(len(nominal), dtype=bool)
+    for sol in sols:
+        flips |= sol.margins_v[:, 0] - reach @ np.abs(sol.dmargins_v[:, :, 0]) < 0
+    patterns = []
+    for sol in sols:
+        errors, slopes = _errors(s, sol, np.array([point]))
+        patterns.append(
+            PatternModel(
+                errors[0], slopes[:, 0], sol.margins_v[flips, 0], sol.dmargins_v[:, flips, 0]
+            )
+        )
+    return CriticalPoint(point, tuple(patterns))
+
+
+@dataclass(frozen=True)
+class CrossingTable:
+    """The critical points' patterns laid out for many boards at once.
+
+    Attributes:
+        columns: the flat (point x tendon) error columns each pattern replaces, (Q, T).
+        errors_pct_fs, slopes: every pattern's errors (Q, T) and slopes (P, Q, T).
+        margins_v, margin_slopes: every pattern's critical margins, concatenated (M,), (P, M).
+        starts: where each pattern's margins start in them (Q,); owner: its point (Q,).
+    """
+
+    columns: npt.NDArray[np.intp]
+    errors_pct_fs: FloatArray
+    slopes: FloatArray
+    margins_v: FloatArray
+    margin_slopes: FloatArray
+    starts: npt.NDArray[np.intp]
+    owner: npt.NDArray[np.intp]
+
+    @classmethod
+    def of(cls, critical: tuple[CriticalPoint, ...], tendons: int, params: int) -> CrossingTable:
+        rows = [(c.point, p) for c in critical for p in c.patterns]
+        if not rows:
+            empty = np.zeros((0, tendons))
+            return cls(
+                np.zeros((0, tendons), np.intp),
+                empty,
+                np.zeros((params, 0, tendons)),
+                np.zeros(0),
+                np.zeros((params, 0)),
+                np.zeros(0, np.intp),
+                np.zeros(0, np.intp),
+            )
+        sizes = [len(p.margins_v) for _, p in rows]
+        return cls(
+            np.array([[j * tendons + t for t in range(tendons)] for j, _ in rows]),
+            np.stack([p.errors_pct_fs for _, p in rows]),
+            np.stack([p.slopes for _, p in rows], axis=1),
+            np.concatenate([p.margins_v for _, p in rows]),
+            np.concatenate([p.margin_slopes for _, p in rows], axis=1),
+            np.cumsum([0, *sizes[:-1]]).astype(np.intp),
+            np.array([j for j, _ in rows], dtype=np.intp),
+        )
+
+    def apply(self, values: FloatArray, flat: FloatArray) -> None:
+        """Replace, in boards' flat errors (B, N x T), each critical point's errors by those
+        of the pattern its values take: the one whose least margin is largest (a board with
+        no consistent pattern found gets the largest error of the point's patterns)."""
+        if not len(self.owner):
+            return
+        count, (q, tendons) = len(values), self.errors_pct_fs.shape
+        margins = values @ self.margin_slopes + self.margins_v
+        least = np.minimum.reduceat(margins, self.starts, axis=1)
+        errors = (values @ self.slopes.reshape(len(self.slopes), -1)).reshape(count, q, tendons)
+        errors += self.errors_pct_fs
+        groups = self.groups
+        padded = np.where(groups >= 0, least[:, np.maximum(groups, 0)], -np.inf)  # (B, C, K)
+        choice = groups[np.arange(len(groups)), np.argmax(padded, axis=2)]  # (B, C)
+        lost = padded.max(axis=2) < -MARGIN_TOL_V
+        if lost.any():
+            size = np.abs(errors).max(axis=2)
+            sizes = np.where(groups >= 0, size[:, np.maximum(groups, 0)], -np.inf)
+            worst = groups[np.arange(len(groups)), np.argmax(sizes, axis=2)]
+            choice = np.where(lost, worst, choice)
+        picked = np.take_along_axis(errors, choice[:, :, None], axis=1)  # (B, C, T)
+        flat[:, self.columns[groups[:, 0]].ravel()] = picked.reshape(count, -1)
+
+    @property
+    def groups(self) -> npt.NDArray[np.intp]:
+        """Each critical point's patterns (C, K), padded with -1."""
+        points = np.unique(self.owner)
+        members = [np.flatnonzero(self.owner == p) for p in points]
+        table = np.full((len(points), max(len(m) for m in members)), -1, dtype=np.intp)
+        for row, m in enumerate(members):
+            table[row, : len(m)] = m
+        return table
