@@ -10,11 +10,14 @@ diode's *margin* is how far its voltage lies on the side of its state:
 a pattern is consistent at a point when no margin is below ``-MARGIN_TOL_V`` (at a crossing's
 dead zone, where the exponential diodes both carry nanoamperes, no pattern has all margins
 strictly non-negative), and ``solve`` finds that pattern
-by flipping the diodes whose margins are negative (Katzenelson's iteration).
+by flipping the diodes whose margins are negative (Katzenelson's iteration; after
+``SIMULTANEOUS_FLIPS`` rounds only the most violated one, which ends the cycles of flips that
+interact).
 
 Sensitivities: each board parameter changes some element values linearly (a resistor's ohms, a
-source's volts or amperes; ``Derivative``). In one state,
-``dx/dp = A^-1 (db/dp - dA/dp x)``: one factorisation, one right-hand side per parameter.
+source's volts or amperes; ``Derivative``). In one state ``dx/dp = A^-1 (db/dp - dA/dp x)``;
+only the outputs and the margins are wanted, so they come by the adjoint: one solve of
+``A^T w = c`` per output or margin, then ``w . (db/dp - dA/dp x)`` for every parameter.
 
 The ON diode is a fixed companion, not the exponential: its voltage error (tens of millivolts
 from 1 uA to 1 mA) sits inside an op-amp's loop and reaches the output divided by the
@@ -28,17 +31,19 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from scipy import sparse
 
 from resolver_circuits.spice.flat import GROUND, Element, ElementKind, Flat
 
-__all__ = ["Derivative", "DcSystem", "ON_CURRENT_A", "StateSolution"]
+__all__ = ["ON_CURRENT_A", "DcSystem", "Derivative", "ParameterStamps", "StateSolution"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 GMIN_S = 1e-12
 THERMAL_V = 0.0258642  # kT/q at ngspice's default 27 C
 ON_CURRENT_A = 1e-4
-MAX_FLIPS = 40
+MAX_FLIPS = 60
+SIMULTANEOUS_FLIPS = 8
 MARGIN_TOL_V = 1e-5  # 20 nA in an ON 1N4148: the dead zone at a crossing, not a flip
 
 
@@ -51,13 +56,21 @@ class Derivative:
 
 @dataclass(frozen=True)
 class StateSolution:
-    """Node voltages (n, K) of K points in one state pattern, their sensitivities (P, n, K)
-    and the diodes' margins (D, K) with their sensitivities (P, D, K)."""
+    """Output voltages (T, K) of K points in one state pattern, their sensitivities
+    (P, T, K), and the diodes' margins (D, K) with their sensitivities (P, D, K)."""
 
-    x: FloatArray
-    dx: FloatArray
+    outputs_v: FloatArray
+    doutputs_v: FloatArray
     margins_v: FloatArray
     dmargins_v: FloatArray
+
+
+@dataclass(frozen=True)
+class ParameterStamps:
+    """Every parameter's dA/dp, stacked as (P n, n) sparse rows, and db/dp (P, n)."""
+
+    da: sparse.csr_matrix
+    db: FloatArray
 
 
 class DcSystem:
@@ -214,7 +227,7 @@ class DcSystem:
         x = np.zeros((self.size, count))
         done = np.zeros(count, dtype=bool)
         b = self.rhs_of(inputs_v)
-        for _ in range(MAX_FLIPS):
+        for step in range(MAX_FLIPS):
             todo = np.flatnonzero(~done)
             if not len(todo):
                 break
@@ -225,27 +238,45 @@ class DcSystem:
             m = self.margins(x[:, todo], on[:, todo])
             bad = m < -MARGIN_TOL_V
             done[todo[~bad.any(axis=0)]] = True
+            if step >= SIMULTANEOUS_FLIPS:  # cycling: flip the most violated diode only
+                bad = bad & (m == m.min(axis=0))
             on[:, todo] ^= bad
         return x, on, done
 
+    def parameter_stamps(self, derivatives: Sequence[Derivative]) -> ParameterStamps:
+        """dA/dp (sparse, stacked) and db/dp of every parameter, stamped once."""
+        rows, cols, vals = [], [], []
+        db = np.zeros((len(derivatives), self.size))
+        for p, d in enumerate(derivatives):
+            a, db[p] = self.derivative_stamp(d)
+            r, c = np.nonzero(a)
+            rows.append(r + p * self.size)
+            cols.append(c)
+            vals.append(a[r, c])
+        shape = (len(derivatives) * self.size, self.size)
+        cat = (np.concatenate(v) if v else np.zeros(0) for v in (rows, cols, vals))
+        r_all, c_all, v_all = cat
+        return ParameterStamps(sparse.csr_matrix((v_all, (r_all, c_all)), shape=shape), db)
+
     def sensitivities(
-        self, inputs_v: FloatArray, on: BoolArray, derivatives: Sequence[Derivative]
+        self, inputs_v: FloatArray, on: BoolArray, stamps: ParameterStamps, outputs: Sequence[int]
     ) -> StateSolution:
-        """Solutions in one pattern ``on`` (D,) at K points and their sensitivities."""
+        """The outputs (rows ``outputs``) and margins at K points in one pattern ``on`` (D,)
+        and their sensitivities, by the adjoint: ``dq/dp = w_q . (db/dp - dA/dp x)`` with
+        ``A^T w_q`` the selector of quantity q."""
         a, bd = self.state_matrix(on)
-        lu_rhs = self.rhs_of(inputs_v) + bd[:, None]
-        x = np.linalg.solve(a, lu_rhs)
-        stamps = [self.derivative_stamp(d) for d in derivatives]
-        da = np.stack([s[0] for s in stamps]) if stamps else np.zeros((0, self.size, self.size))
-        db = np.stack([s[1] for s in stamps]) if stamps else np.zeros((0, self.size))
-        r = db[:, :, None] - np.einsum("pij,jk->pik", da, x)
-        count = r.shape[0]
-        dx = np.linalg.solve(a, r.transpose(1, 0, 2).reshape(self.size, -1))
-        dx = dx.reshape(self.size, count, -1).transpose(1, 0, 2)
-        side = np.where(on, 1.0, -1.0)[:, None]
-        m = self.margins(x, on)
-        dm = side[None] * np.einsum("nd,pnk->pdk", self._incidence, dx)
-        return StateSolution(x, dx, m, dm)
+        x = np.linalg.solve(a, self.rhs_of(inputs_v) + bd[:, None])
+        side = np.where(on, 1.0, -1.0)
+        select = np.vstack([np.eye(self.size)[list(outputs)], side[:, None] * self._incidence.T])
+        w = np.linalg.solve(a.T, select.T)  # (n, T + D)
+        count = len(stamps.db)
+        moved = (stamps.da @ x).reshape(count, self.size, -1)
+        r = stamps.db[:, :, None] - moved
+        dq = np.einsum("nq,pnk->pqk", w, r)
+        q = select @ x
+        q[len(outputs) :] -= (side * self.v0)[:, None]
+        t = len(outputs)
+        return StateSolution(q[:t], dq[:, :t], q[t:], dq[:, t:])
 
 
 def _conductance(a: FloatArray, i: int, j: int, g: float) -> None:

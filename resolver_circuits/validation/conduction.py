@@ -25,7 +25,13 @@ import numpy as np
 import numpy.typing as npt
 
 from resolver_circuits.spice.flat import UnsupportedNetlist, flatten
-from resolver_circuits.spice.mna import MARGIN_TOL_V, DcSystem, Derivative, StateSolution
+from resolver_circuits.spice.mna import (
+    MARGIN_TOL_V,
+    DcSystem,
+    Derivative,
+    ParameterStamps,
+    StateSolution,
+)
 from resolver_circuits.validation.draws import ROOM_C
 from resolver_circuits.validation.montecarlo import Bench, FloatArray
 
@@ -70,7 +76,7 @@ class ConductionModel:
 @dataclass(frozen=True)
 class _Setup:
     system: DcSystem
-    derivatives: tuple[Derivative, ...]
+    stamps: ParameterStamps
     inputs_v: FloatArray
     gain: FloatArray  # % FS per output volt (T,)
     offset: FloatArray  # -% FS of the reference (N, T)
@@ -109,7 +115,7 @@ def _setup(bench: Bench) -> _Setup:
         [p.error_pct_fs(0.0, bench.reference_n[:, k]) for k, p in enumerate(pins)]
     )
     outputs = tuple(system.row(p.name) for p in pins)
-    return _Setup(system, tuple(derivatives), inputs, gain, offset, outputs)
+    return _Setup(system, system.parameter_stamps(derivatives), inputs, gain, offset, outputs)
 
 
 def conduction_model(bench: Bench) -> ConductionModel:
@@ -125,11 +131,11 @@ def conduction_model(bench: Bench) -> ConductionModel:
         raise UnsupportedNetlist(f"no consistent conduction pattern at {int((~done).sum())} points")
     count, tendons = len(s.inputs_v), len(s.outputs)
     errors = np.empty((count, tendons))
-    slopes = np.empty((len(s.derivatives), count, tendons))
+    slopes = np.empty((len(bench.params), count, tendons))
     spans = np.array([max(abs(p.low), abs(p.high)) for p in bench.params])
     critical_points: list[int] = []
     for pattern, cols in _patterns(on):
-        sol = s.system.sensitivities(s.inputs_v[cols], pattern, s.derivatives)
+        sol = s.system.sensitivities(s.inputs_v[cols], pattern, s.stamps, s.outputs)
         errors[cols], slopes[:, cols] = _errors(s, sol, cols)
         reach = np.einsum("p,pdk->dk", spans, np.abs(sol.dmargins_v))
         near = (sol.margins_v - reach < 0).any(axis=0)
@@ -144,9 +150,8 @@ def _patterns(on: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def _errors(s: _Setup, sol: StateSolution, cols: np.ndarray) -> tuple[FloatArray, FloatArray]:
-    volts = sol.x[list(s.outputs)].T  # (K, T)
-    errors = volts * s.gain + s.offset[cols]
-    slopes = sol.dx[:, list(s.outputs)].transpose(0, 2, 1) * s.gain
+    errors = sol.outputs_v.T * s.gain + s.offset[cols]
+    slopes = sol.doutputs_v.transpose(0, 2, 1) * s.gain
     return errors, slopes
 
 
@@ -170,7 +175,7 @@ def _critical(s: _Setup, bench: Bench, point: int, nominal: np.ndarray) -> Criti
     def model(on: np.ndarray) -> StateSolution:
         key = on.tobytes()
         if key not in models:
-            models[key] = s.system.sensitivities(inputs, on, s.derivatives)
+            models[key] = s.system.sensitivities(inputs, on, s.stamps, s.outputs)
         return models[key]
 
     first = model(nominal)
