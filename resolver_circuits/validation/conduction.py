@@ -27,6 +27,7 @@ import numpy.typing as npt
 from resolver_circuits.spice.flat import UnsupportedNetlist, flatten
 from resolver_circuits.spice.mna import (
     MARGIN_TOL_V,
+    SIMULTANEOUS_FLIPS,
     DcSystem,
     Derivative,
     ParameterStamps,
@@ -35,9 +36,10 @@ from resolver_circuits.spice.mna import (
 from resolver_circuits.validation.draws import ROOM_C
 from resolver_circuits.validation.montecarlo import Bench, FloatArray
 
+BoolArray = npt.NDArray[np.bool_]
 PROBE_BOARDS = 256
-MAX_PATTERNS = 8
-PATTERN_STEPS = 12
+MAX_PATTERNS = 16
+PATTERN_STEPS = 30
 
 
 @dataclass(frozen=True)
@@ -167,36 +169,49 @@ def _probes(bench: Bench, margins: FloatArray, slopes: FloatArray) -> FloatArray
     return np.concatenate(boards)
 
 
-def _critical(s: _Setup, bench: Bench, point: int, nominal: np.ndarray) -> CriticalPoint:
-    """The patterns boards take at a critical point (linear-domain flips from the nominal)."""
+def _critical(s: _Setup, bench: Bench, point: int, nominal: BoolArray) -> CriticalPoint:
+    """The patterns boards take at a critical point: each probe board's consistent pattern,
+    reached by linear-domain flips from the nominal one (the most frequent ``MAX_PATTERNS``)."""
     inputs = s.inputs_v[point : point + 1]
     models: dict[bytes, StateSolution] = {}
 
-    def model(on: np.ndarray) -> StateSolution:
-        key = on.tobytes()
+    def model(key: bytes) -> StateSolution:
         if key not in models:
+            on = np.frombuffer(key, dtype=bool).copy()
             models[key] = s.system.sensitivities(inputs, on, s.stamps, s.outputs)
         return models[key]
 
-    first = model(nominal)
+    first = model(nominal.tobytes())
     boards = _probes(bench, first.margins_v[:, 0], first.dmargins_v[:, :, 0])
     state = np.repeat(nominal[None, :], len(boards), axis=0)
-    for _ in range(PATTERN_STEPS):
-        moved = False
-        for key in {row.tobytes() for row in state}:
-            rows = np.flatnonzero([r.tobytes() == key for r in state])
-            sol = model(np.frombuffer(key, dtype=bool).copy())
-            m = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
-            bad = m < -MARGIN_TOL_V
-            state[rows] ^= bad
-            moved |= bool(bad.any())
-        if not moved or len(models) > 4 * MAX_PATTERNS:
+    settled = np.zeros(len(boards), dtype=bool)
+    for step in range(PATTERN_STEPS):
+        keys = [row.tobytes() for row in state]
+        margins = np.zeros(state.shape)
+        for key in set(keys):
+            rows = np.flatnonzero([k == key for k in keys])
+            sol = model(key)
+            margins[rows] = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
+        bad = margins < -MARGIN_TOL_V
+        settled = ~bad.any(axis=1)
+        if settled.all():
             break
-    consistent = {r.tobytes() for r in state}
-    keys = [k for k in models if k in consistent][:MAX_PATTERNS] or [nominal.tobytes()]
-    sols = [models[k] for k in keys]
+        if step >= SIMULTANEOUS_FLIPS:  # as in ``DcSystem.solve``: end cycles of flips
+            bad &= margins == margins.min(axis=1, keepdims=True)
+        state ^= bad
+    found: dict[bytes, int] = {}
+    for row in state[settled]:
+        found[row.tobytes()] = found.get(row.tobytes(), 0) + 1
+    keys = sorted(found, key=lambda k: -found[k])[:MAX_PATTERNS] or [nominal.tobytes()]
+    return CriticalPoint(point, _pattern_models(s, bench, point, [model(k) for k in keys]))
+
+
+def _pattern_models(
+    s: _Setup, bench: Bench, point: int, sols: list[StateSolution]
+) -> tuple[PatternModel, ...]:
+    """Each pattern's model at the point, with the margins of the diodes any board can flip."""
     reach = np.maximum(-np.array([p.low for p in bench.params]), [p.high for p in bench.params])
-    flips = np.zeros(len(nominal), dtype=bool)
+    flips = np.zeros(len(sols[0].margins_v), dtype=bool)
     for sol in sols:
         flips |= sol.margins_v[:, 0] - reach @ np.abs(sol.dmargins_v[:, :, 0]) < 0
     patterns = []
@@ -207,7 +222,7 @@ def _critical(s: _Setup, bench: Bench, point: int, nominal: np.ndarray) -> Criti
                 errors[0], slopes[:, 0], sol.margins_v[flips, 0], sol.dmargins_v[:, flips, 0]
             )
         )
-    return CriticalPoint(point, tuple(patterns))
+    return tuple(patterns)
 
 
 @dataclass(frozen=True)
