@@ -214,6 +214,8 @@ def _pattern_models(
     flips = np.zeros(len(sols[0].margins_v), dtype=bool)
     for sol in sols:
         flips |= sol.margins_v[:, 0] - reach @ np.abs(sol.dmargins_v[:, :, 0]) < 0
+    if not flips.any():  # no board flips a diode in the patterns kept: select by all margins
+        flips[:] = True
     patterns = []
     for sol in sols:
         errors, slopes = _errors(s, sol, np.array([point]))
@@ -227,77 +229,74 @@ def _pattern_models(
 
 @dataclass(frozen=True)
 class CrossingTable:
-    """The critical points' patterns laid out for many boards at once.
+    """The critical points' patterns laid out for many boards at once (transposed: boards
+    last, so each reduction runs along contiguous rows).
 
     Attributes:
-        columns: the flat (point x tendon) error columns each pattern replaces, (Q, T).
-        errors_pct_fs, slopes: every pattern's errors (Q, T) and slopes (P, Q, T).
-        margins_v, margin_slopes: every pattern's critical margins, concatenated (M,), (P, M).
-        starts: where each pattern's margins start in them (Q,); owner: its point (Q,).
+        slopes_t: every pattern's error slopes (Q x T, P); errors_t: its errors (Q x T,).
+        margin_slopes_t: every pattern's critical margins' slopes, concatenated (M, P);
+            margins_v: the margins (M,); margin_rows: each pattern's rows of them (Q, Dmax),
+            padded by repeating its first.
+        Slopes are float32 (the scoring is a matrix product; 7 digits of a slope are far
+        below the 0.02% FS the confirmation resolves).
+        groups: each critical point's patterns (C, K), padded with -1.
+        columns: the flat (point x tendon) error columns of the critical points (C x T,).
     """
 
-    columns: npt.NDArray[np.intp]
-    errors_pct_fs: FloatArray
-    slopes: FloatArray
+    slopes_t: FloatArray
+    errors_t: FloatArray
+    margin_slopes_t: FloatArray
     margins_v: FloatArray
-    margin_slopes: FloatArray
-    starts: npt.NDArray[np.intp]
-    owner: npt.NDArray[np.intp]
+    margin_rows: npt.NDArray[np.intp]
+    groups: npt.NDArray[np.intp]
+    columns: npt.NDArray[np.intp]
 
     @classmethod
-    def of(cls, critical: tuple[CriticalPoint, ...], tendons: int, params: int) -> CrossingTable:
-        rows = [(c.point, p) for c in critical for p in c.patterns]
-        if not rows:
-            empty = np.zeros((0, tendons))
-            return cls(
-                np.zeros((0, tendons), np.intp),
-                empty,
-                np.zeros((params, 0, tendons)),
-                np.zeros(0),
-                np.zeros((params, 0)),
-                np.zeros(0, np.intp),
-                np.zeros(0, np.intp),
-            )
-        sizes = [len(p.margins_v) for _, p in rows]
+    def of(cls, critical: tuple[CriticalPoint, ...], tendons: int) -> CrossingTable:
+        patterns = [p for c in critical for p in c.patterns]
+        sizes = [len(p.margins_v) for p in patterns]
+        width = max((len(c.patterns) for c in critical), default=0)
+        groups = np.full((len(critical), width), -1, dtype=np.intp)
+        first = 0
+        for row, c in enumerate(critical):
+            groups[row, : len(c.patterns)] = np.arange(first, first + len(c.patterns))
+            first += len(c.patterns)
+        starts = np.cumsum([0, *sizes[:-1]]).astype(np.intp)
+        rows = np.array(
+            [
+                [a + min(k, n - 1) for k in range(max(sizes))]
+                for a, n in zip(starts, sizes, strict=True)
+            ]
+        )
         return cls(
-            np.array([[j * tendons + t for t in range(tendons)] for j, _ in rows]),
-            np.stack([p.errors_pct_fs for _, p in rows]),
-            np.stack([p.slopes for _, p in rows], axis=1),
-            np.concatenate([p.margins_v for _, p in rows]),
-            np.concatenate([p.margin_slopes for _, p in rows], axis=1),
-            np.cumsum([0, *sizes[:-1]]).astype(np.intp),
-            np.array([j for j, _ in rows], dtype=np.intp),
+            np.concatenate([p.slopes.T for p in patterns]).astype(np.float32),
+            np.concatenate([p.errors_pct_fs for p in patterns]),
+            np.concatenate([p.margin_slopes.T for p in patterns]).astype(np.float32),
+            np.concatenate([p.margins_v for p in patterns]),
+            rows.astype(np.intp),
+            groups,
+            np.array([c.point * tendons + t for c in critical for t in range(tendons)]),
         )
 
     def apply(self, values: FloatArray, flat: FloatArray) -> None:
         """Replace, in boards' flat errors (B, N x T), each critical point's errors by those
         of the pattern its values take: the one whose least margin is largest (a board with
         no consistent pattern found gets the largest error of the point's patterns)."""
-        if not len(self.owner):
-            return
-        count, (q, tendons) = len(values), self.errors_pct_fs.shape
-        margins = values @ self.margin_slopes + self.margins_v
-        least = np.minimum.reduceat(margins, self.starts, axis=1)
-        errors = (values @ self.slopes.reshape(len(self.slopes), -1)).reshape(count, q, tendons)
-        errors += self.errors_pct_fs
-        groups = self.groups
-        padded = np.where(groups >= 0, least[:, np.maximum(groups, 0)], -np.inf)  # (B, C, K)
-        choice = groups[np.arange(len(groups)), np.argmax(padded, axis=2)]  # (B, C)
-        lost = padded.max(axis=2) < -MARGIN_TOL_V
+        count, points = len(values), len(self.groups)
+        cast = values.T.astype(self.slopes_t.dtype)
+        margins = self.margin_slopes_t @ cast
+        margins += self.margins_v[:, None]
+        least = margins[self.margin_rows].min(axis=1)  # (Q, B)
+        valid = self.groups >= 0
+        padded = np.where(valid[:, :, None], least[np.maximum(self.groups, 0)], -np.inf)
+        slot = np.argmax(padded, axis=1)  # (C, B)
+        errors = (self.slopes_t @ cast).reshape(len(least), -1, count)
+        errors += self.errors_t.reshape(len(least), -1)[:, :, None]
+        lost = np.take_along_axis(padded, slot[:, None, :], axis=1)[:, 0] < -MARGIN_TOL_V
         if lost.any():
-            size = np.abs(errors).max(axis=2)
-            sizes = np.where(groups >= 0, size[:, np.maximum(groups, 0)], -np.inf)
-            worst = groups[np.arange(len(groups)), np.argmax(sizes, axis=2)]
-            choice = np.where(lost, worst, choice)
-        picked = np.take_along_axis(errors, choice[:, :, None], axis=1)  # (B, C, T)
-        flat[:, self.columns[groups[:, 0]].ravel()] = picked.reshape(count, -1)
-
-    @property
-    def groups(self) -> npt.NDArray[np.intp]:
-        """Each critical point's patterns (C, K), padded with -1."""
-        points = np.unique(self.owner)
-        members = [np.flatnonzero(self.owner == p) for p in points]
-        table = np.full((len(points), max(len(m) for m in members)), -1, dtype=np.intp)
-        for row, m in enumerate(members):
-            table[row, : len(m)] = m
-        return table
+            sizes = np.abs(errors).max(axis=1)
+            worst = np.where(valid[:, :, None], sizes[np.maximum(self.groups, 0)], -np.inf)
+            slot = np.where(lost, np.argmax(worst, axis=1), slot)
+        chosen = np.take_along_axis(self.groups, slot, axis=1)  # (C, B)
+        picked = np.take_along_axis(errors, chosen[:, None, :], axis=0)  # (C, T, B)
+        flat[:, self.columns] = picked.reshape(points * errors.shape[1], count).T

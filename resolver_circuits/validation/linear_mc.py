@@ -65,7 +65,9 @@ def board_seed(seed: int, index: int) -> np.random.SeedSequence:
 class LinearModel:
     """The linear error model of one bench: nominal errors (N x tendons, flattened) and slopes
     (P, N x tendons), % FS per unit of each parameter; at the critical points near a crossing,
-    the errors of the conduction pattern each board takes (``validation.conduction``)."""
+    the errors of the conduction pattern each board takes (``validation.conduction``).
+    Slopes are float32 for the matrix products (a slope's 7 digits lie far below the 0.02% FS
+    the ngspice confirmation resolves); errors are summed in float32 too (1e-8% FS)."""
 
     nominal_pct_fs: FloatArray
     slopes: FloatArray
@@ -78,12 +80,13 @@ class LinearModel:
     ) -> LinearModel:
         e0 = np.nan_to_num(sensitivities.nominal_pct_fs, nan=np.inf)
         slopes = sensitivities.slopes
-        table = CrossingTable.of(critical, e0.shape[1], len(slopes)) if critical else None
-        return cls(e0.ravel(), slopes.reshape(len(slopes), -1), (e0.shape[0], e0.shape[1]), table)
+        table = CrossingTable.of(critical, e0.shape[1]) if critical else None
+        flat = slopes.reshape(len(slopes), -1).astype(np.float32)
+        return cls(e0.ravel(), flat, (e0.shape[0], e0.shape[1]), table)
 
     def _flat(self, values: FloatArray) -> FloatArray:
-        flat = values @ self.slopes
-        flat += self.nominal_pct_fs
+        flat = values.astype(np.float32) @ self.slopes
+        flat += self.nominal_pct_fs.astype(np.float32)
         if self.crossings is not None:
             self.crossings.apply(values, flat)
         return flat
@@ -96,7 +99,7 @@ class LinearModel:
         """Each board's max |error| over points and outputs, % FS (B,)."""
         flat = self._flat(values)
         np.abs(flat, out=flat)
-        return flat.max(axis=1) if flat.shape[1] else np.zeros(len(values))
+        return flat.max(axis=1).astype(np.float64) if flat.shape[1] else np.zeros(len(values))
 
 
 Units = tuple[FloatArray, FloatArray, FloatArray]
