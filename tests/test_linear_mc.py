@@ -87,7 +87,8 @@ def test_chunked_scores_are_each_boards_max_error_in_draw_order() -> None:
     mc = linear_monte_carlo(model, bench, 4_500, 2, goal_pct_fs=0.25)
     temperature_c, values = board_draws(bench.params, bench.setup, 2, range(4_500))
     errors = model.errors(values)
-    np.testing.assert_allclose(mc.max_error_pct_fs, np.abs(errors).max(axis=(1, 2)), rtol=1e-12)
+    # float32 products: the chunking may change the last digits, not more
+    np.testing.assert_allclose(mc.max_error_pct_fs, np.abs(errors).max(axis=(1, 2)), rtol=1e-6)
     np.testing.assert_array_equal(mc.temperature_c, temperature_c)
     assert mc.draws == mc.planned == 4_500 and not mc.stopped_early
 
@@ -105,9 +106,10 @@ def test_candidates_share_sensitivities_exactly_when_their_values_agree() -> Non
     assert values_key(grades[0]) == values_key(grades[1])
     assert values_key(grades[0]) != values_key(other_family)
     shared = SharedWork()
-    shared.found[values_key(grades[0])] = _synthetic(grades[0])
-    assert shared.of(grades[1]) is shared.found[values_key(grades[0])]
-    assert shared.ngspice_boards == 0
+    first = shared.of(grades[0])  # in numpy, per conduction state: no ngspice board
+    assert shared.of(grades[1]) is first and len(shared.found) == 1
+    assert first.method == "numpy" and shared.ngspice_boards == 0
+    assert first.model.crossings is not None  # the points near a crossing, per pattern
 
 
 @pytest.mark.spice
@@ -116,14 +118,19 @@ def test_linear_model_predicts_ngspice_on_drawn_boards_and_confirms_a_precise_pa
     bench = _bench("OPA4277UA", points=60, resistors="thin-0.05-10")
     shared = SharedWork(jobs=2)
     found = shared.of(bench)
-    assert found.boards == len(bench.params) + 1 == shared.ngspice_boards
-    model = LinearModel.of(found)
+    assert found.method == "numpy" and found.critical_points > 0 and shared.ngspice_boards == 0
+    model = found.model
     mc = linear_monte_carlo(model, bench, 2_000, 0, goal_pct_fs=0.25)
-    temperature_c, values = board_draws(bench.params, bench.setup, 0, [0, 1, 2])
+    temperature_c, values = board_draws(bench.params, bench.setup, 0, [0, 1, 2, 3])
     drawn = board_errors(bench, list(zip(values, temperature_c.tolist(), strict=True)))
-    np.testing.assert_allclose(model.errors(values), np.stack(drawn), atol=0.01)
+    # every point, those near a crossing too (each board in the pattern it takes there)
+    np.testing.assert_allclose(model.errors(values), np.stack(drawn), atol=2e-3)
+    nominal = board_errors(bench, [(np.zeros(len(bench.params)), 25.0)])[0]
+    far = np.setdiff1d(np.arange(len(nominal)), model.crossings.columns // nominal.shape[1])
+    np.testing.assert_allclose(found.sensitivities.nominal_pct_fs[far], nominal[far], atol=1e-3)
     # the worst case and the Monte Carlo read the same sensitivities: no board beyond the bound
-    assert worst_case(bench, sensitivities=found).bound_pct_fs >= float(mc.max_error_pct_fs.max())
+    bound = worst_case(bench, sensitivities=found.sensitivities).bound_pct_fs
+    assert bound >= float(mc.max_error_pct_fs.max())
     check = confirm(bench, model, mc)
     assert len(check.indices) == 200 and check.indices[0] == int(np.argmax(mc.max_error_pct_fs))
     assert check.agrees, check.max_linearisation_error_pct_fs

@@ -186,11 +186,11 @@ def _critical(s: _Setup, bench: Bench, point: int, nominal: BoolArray) -> Critic
     state = np.repeat(nominal[None, :], len(boards), axis=0)
     settled = np.zeros(len(boards), dtype=bool)
     for step in range(PATTERN_STEPS):
-        keys = [row.tobytes() for row in state]
+        distinct, inverse = np.unique(state, axis=0, return_inverse=True)
         margins = np.zeros(state.shape)
-        for key in set(keys):
-            rows = np.flatnonzero([k == key for k in keys])
-            sol = model(key)
+        for k, pattern in enumerate(distinct):
+            rows = np.flatnonzero(inverse.ravel() == k)
+            sol = model(pattern.tobytes())
             margins[rows] = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
         bad = margins < -MARGIN_TOL_V
         settled = ~bad.any(axis=1)

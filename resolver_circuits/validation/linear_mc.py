@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from resolver_circuits.spice.flat import UnsupportedNetlist
+from resolver_circuits.validation.board_streams import uniform_doubles
 from resolver_circuits.validation.conduction import (
     ConductionModel,
     CriticalPoint,
@@ -107,23 +108,23 @@ Units = tuple[FloatArray, FloatArray, FloatArray]
 
 def unit_draws(size: int, setup: BoardSetup, seed: int, indices: Sequence[int]) -> Units:
     """Boards ``indices``' temperatures (B,) and unit deviates u1, u2 (B, size): the numbers
-    ``validation.draws.draw_values`` draws from each board's own seed. A uniform board is one
-    call for all its doubles (``Generator.uniform`` is ``low + (high - low) * random()``)."""
+    ``validation.draws.draw_values`` draws from each board's own seed. A uniform board's
+    draws are its first ``1 + 2 size`` doubles (``Generator.uniform`` is
+    ``low + (high - low) * random()``), computed for all boards at once
+    (``validation.board_streams``); a normal board is drawn by its own generator."""
     count = len(indices)
-    temperature_c, u1, u2 = np.empty(count), np.empty((count, size)), np.empty((count, size))
     low, high = setup.temperature_c
-    uniform = setup.distribution is Distribution.UNIFORM
+    if setup.distribution is Distribution.UNIFORM:
+        doubles = uniform_doubles(seed, np.asarray(indices), 1 + 2 * size)
+        u1 = -1.0 + 2.0 * doubles[:, 1 : size + 1]
+        u2 = -1.0 + 2.0 * doubles[:, size + 1 :]
+        return low + (high - low) * doubles[:, 0], u1, u2
+    temperature_c, u1, u2 = np.empty(count), np.empty((count, size)), np.empty((count, size))
     for row, index in enumerate(indices):
         rng = np.random.default_rng(board_seed(seed, index))
-        if uniform:
-            doubles = rng.random(1 + 2 * size)
-            temperature_c[row] = low + (high - low) * doubles[0]
-            u1[row] = -1.0 + 2.0 * doubles[1 : size + 1]
-            u2[row] = -1.0 + 2.0 * doubles[size + 1 :]
-        else:
-            temperature_c[row] = rng.uniform(low, high)
-            u1[row] = setup.distribution.deviates(rng, size)
-            u2[row] = setup.distribution.deviates(rng, size)
+        temperature_c[row] = rng.uniform(low, high)
+        u1[row] = setup.distribution.deviates(rng, size)
+        u2[row] = setup.distribution.deviates(rng, size)
     return temperature_c, u1, u2
 
 
