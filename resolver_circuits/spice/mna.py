@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy import sparse
+from scipy import linalg, sparse
 
 from resolver_circuits.spice.flat import GROUND, Element, ElementKind, Flat
 
@@ -265,10 +265,11 @@ class DcSystem:
         and their sensitivities, by the adjoint: ``dq/dp = w_q . (db/dp - dA/dp x)`` with
         ``A^T w_q`` the selector of quantity q."""
         a, bd = self.state_matrix(on)
-        x = np.linalg.solve(a, self.rhs_of(inputs_v) + bd[:, None])
+        lu = linalg.lu_factor(a, check_finite=False)
+        x = linalg.lu_solve(lu, self.rhs_of(inputs_v) + bd[:, None], check_finite=False)
         side = np.where(on, 1.0, -1.0)
         select = np.vstack([np.eye(self.size)[list(outputs)], side[:, None] * self._incidence.T])
-        w = np.linalg.solve(a.T, select.T)  # (n, T + D)
+        w = linalg.lu_solve(lu, select.T, trans=1, check_finite=False)  # (n, T + D)
         count = len(stamps.db)
         moved = (stamps.da @ x).reshape(count, self.size, -1)
         r = stamps.db[:, :, None] - moved
@@ -296,5 +297,7 @@ def _add(b: FloatArray, i: int, value: float) -> None:
 
 def _groups(on: BoolArray) -> list[tuple[BoolArray, npt.NDArray[np.intp]]]:
     """The distinct patterns among columns of ``on`` and the columns of each."""
-    patterns, inverse = np.unique(on.T, axis=0, return_inverse=True)
-    return [(p, np.flatnonzero(inverse.ravel() == k)) for k, p in enumerate(patterns)]
+    where: dict[bytes, list[int]] = {}
+    for k, packed in enumerate(np.packbits(on.T, axis=1)):
+        where.setdefault(packed.tobytes(), []).append(k)
+    return [(on[:, found[0]], np.array(found, dtype=np.intp)) for found in where.values()]

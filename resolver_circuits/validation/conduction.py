@@ -146,9 +146,17 @@ def conduction_model(bench: Bench) -> ConductionModel:
     return ConductionModel(errors, slopes, critical)
 
 
-def _patterns(on: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    found, inverse = np.unique(on.T, axis=0, return_inverse=True)
-    return [(p, np.flatnonzero(inverse.ravel() == k)) for k, p in enumerate(found)]
+def _patterns(on: BoolArray) -> list[tuple[BoolArray, npt.NDArray[np.intp]]]:
+    """The distinct patterns among the columns of ``on`` (D, K) and the columns of each."""
+    return _rows_by_pattern(on.T)
+
+
+def _rows_by_pattern(rows: BoolArray) -> list[tuple[BoolArray, npt.NDArray[np.intp]]]:
+    """The distinct rows of ``rows`` and where each occurs (grouped by their packed bits)."""
+    where: dict[bytes, list[int]] = {}
+    for k, packed in enumerate(np.packbits(rows, axis=1)):
+        where.setdefault(packed.tobytes(), []).append(k)
+    return [(rows[found[0]], np.array(found, dtype=np.intp)) for found in where.values()]
 
 
 def _errors(s: _Setup, sol: StateSolution, cols: np.ndarray) -> tuple[FloatArray, FloatArray]:
@@ -186,10 +194,8 @@ def _critical(s: _Setup, bench: Bench, point: int, nominal: BoolArray) -> Critic
     state = np.repeat(nominal[None, :], len(boards), axis=0)
     settled = np.zeros(len(boards), dtype=bool)
     for step in range(PATTERN_STEPS):
-        distinct, inverse = np.unique(state, axis=0, return_inverse=True)
         margins = np.zeros(state.shape)
-        for k, pattern in enumerate(distinct):
-            rows = np.flatnonzero(inverse.ravel() == k)
+        for pattern, rows in _rows_by_pattern(state):
             sol = model(pattern.tobytes())
             margins[rows] = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
         bad = margins < -MARGIN_TOL_V
