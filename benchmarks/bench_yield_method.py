@@ -54,15 +54,18 @@ def _evidence(choice: Choice) -> str:
 
 
 def speed(names: list[str]) -> None:
-    print("| structure | linear (s) | parts | ngspice 200 (s) | parts | ratio | linear evidence |")
-    print("|---|---|---|---|---|---|---|", flush=True)
+    print(
+        "| structure | linear (s) | parts | ngspice 200 (s) | parts | ratio | linear evidence "
+        "| load |"
+    )
+    print("|---|---|---|---|---|---|---|---|", flush=True)
     for name in names:
         spec = builtin(name)
         linear, linear_s = _timed(spec, STUDY)
         ngspice, ngspice_s = _timed(spec, replace(STUDY, yield_method=YieldMethod.NGSPICE))
         print(
             f"| {name} | {linear_s:.1f} | {_pick(linear)} | {ngspice_s:.1f} | {_pick(ngspice)} "
-            f"| {ngspice_s / linear_s:.1f}x | {_evidence(linear)} |",
+            f"| {ngspice_s / linear_s:.1f}x | {_evidence(linear)} | {os.getloadavg()[0]:.1f} |",
             flush=True,
         )
 

@@ -89,7 +89,8 @@ def _mul_hi(a: U64, b: np.uint64) -> U64:
     a0, a1, b0, b1 = a & _M32, a >> _S32, b & _M32, b >> _S32
     p00, p01, p10, p11 = a0 * b0, a0 * b1, a1 * b0, a1 * b1
     mid = (p00 >> _S32) + (p01 & _M32) + (p10 & _M32)
-    return p11 + (p01 >> _S32) + (p10 >> _S32) + (mid >> _S32)
+    high: U64 = p11 + (p01 >> _S32) + (p10 >> _S32) + (mid >> _S32)
+    return high
 
 
 def _step(hi: U64, lo: U64, inc_hi: U64, inc_lo: U64) -> tuple[U64, U64]:

@@ -192,14 +192,14 @@ def _critical(s: _Setup, bench: Bench, point: int, nominal: BoolArray) -> Critic
     first = model(nominal.tobytes())
     boards = _probes(bench, first.margins_v[:, 0], first.dmargins_v[:, :, 0])
     state = np.repeat(nominal[None, :], len(boards), axis=0)
-    settled = np.zeros(len(boards), dtype=bool)
+    settled: BoolArray = np.zeros(len(boards), dtype=bool)
     for step in range(PATTERN_STEPS):
         margins = np.zeros(state.shape)
         for pattern, rows in _rows_by_pattern(state):
             sol = model(pattern.tobytes())
             margins[rows] = sol.margins_v[:, 0] + boards[rows] @ sol.dmargins_v[:, :, 0]
         bad = margins < -MARGIN_TOL_V
-        settled = ~bad.any(axis=1)
+        settled = np.logical_not(bad.any(axis=1))
         if settled.all():
             break
         if step >= SIMULTANEOUS_FLIPS:  # as in ``DcSystem.solve``: end cycles of flips
@@ -284,7 +284,7 @@ class CrossingTable:
             np.array([c.point * tendons + t for c in critical for t in range(tendons)]),
         )
 
-    def apply(self, values: FloatArray, flat: FloatArray) -> None:
+    def apply(self, values: FloatArray, flat: npt.NDArray[np.float32]) -> None:
         """Replace, in boards' flat errors (B, N x T), each critical point's errors by those
         of the pattern its values take: the one whose least margin is largest (a board with
         no consistent pattern found gets the largest error of the point's patterns)."""

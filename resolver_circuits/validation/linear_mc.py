@@ -26,6 +26,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from resolver_circuits.spice.flat import UnsupportedNetlist
 from resolver_circuits.validation.board_streams import uniform_doubles
@@ -71,7 +72,7 @@ class LinearModel:
     the ngspice confirmation resolves); errors are summed in float32 too (1e-8% FS)."""
 
     nominal_pct_fs: FloatArray
-    slopes: FloatArray
+    slopes: npt.NDArray[np.float32]
     shape: tuple[int, int]
     crossings: CrossingTable | None = None
 
@@ -85,8 +86,8 @@ class LinearModel:
         flat = slopes.reshape(len(slopes), -1).astype(np.float32)
         return cls(e0.ravel(), flat, (e0.shape[0], e0.shape[1]), table)
 
-    def _flat(self, values: FloatArray) -> FloatArray:
-        flat = values.astype(np.float32) @ self.slopes
+    def _flat(self, values: FloatArray) -> npt.NDArray[np.float32]:
+        flat: npt.NDArray[np.float32] = values.astype(np.float32) @ self.slopes
         flat += self.nominal_pct_fs.astype(np.float32)
         if self.crossings is not None:
             self.crossings.apply(values, flat)
@@ -94,7 +95,7 @@ class LinearModel:
 
     def errors(self, values: FloatArray) -> FloatArray:
         """Signed errors (B, N, tendons) of boards with values (B, P), % FS."""
-        return self._flat(values).reshape(len(values), *self.shape)
+        return self._flat(values).astype(np.float64).reshape(len(values), *self.shape)
 
     def scores(self, values: FloatArray) -> FloatArray:
         """Each board's max |error| over points and outputs, % FS (B,)."""
