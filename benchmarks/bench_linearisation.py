@@ -1,7 +1,7 @@
 """How far the linear model is from ngspice, point by point and board by board.
 
-For one structure and part choice: the sensitivities in ngspice, 100,000 boards by the linear
-model, then the 20 worst of them and boards 0-19 in ngspice. Prints the max pointwise
+For one structure and part choice: the linear model (per conduction state, in numpy), 100,000
+boards by it, then the 20 worst of them and boards 0-19 in ngspice. Prints the max pointwise
 |linear - ngspice| by kind of point (box vertices, zero crossings, random points), the max
 difference of the boards' scores (their max error over every point and output), and the points
 where the pointwise difference is largest (docs/validation.md, "The linear yield method").
@@ -23,7 +23,6 @@ from resolver_circuits.parts.opamps import find_grade
 from resolver_circuits.spec import builtin
 from resolver_circuits.validation.draws import BoardSetup
 from resolver_circuits.validation.linear_mc import (
-    LinearModel,
     SharedWork,
     board_draws,
     linear_monte_carlo,
@@ -51,10 +50,12 @@ def main() -> None:
         result.resolver, spec.max_torque_nm, result.circuit.max_bias_n, 500, 0
     ).kind
     started = time.perf_counter()
-    model = LinearModel.of(SharedWork().of(bench))
+    found = SharedWork().of(bench)
+    model = found.model
     mc = linear_monte_carlo(model, bench, args.boards, 0, goal_pct_fs=0.25)
     print(
-        f"{args.structure}, {setup.label}: sensitivities and {args.boards} linear boards in "
+        f"{args.structure}, {setup.label}: model ({found.method}, {found.critical_points} "
+        f"points near a crossing per pattern) and {args.boards} linear boards in "
         f"{time.perf_counter() - started:.1f} s; linear yield {mc.yield_fraction:.2%}, "
         f"p99 {mc.percentile(99):.3g}% FS"
     )

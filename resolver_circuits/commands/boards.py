@@ -46,8 +46,9 @@ def add_board_arguments(p: Any, draws_default: int) -> None:
         "--yield-method",
         default=YieldMethod.LINEAR.value,
         metavar="|".join(m.value for m in YieldMethod),
-        help="linear (default): sensitivities in ngspice, --linear-boards boards in numpy, the "
-        "choice confirmed on 200 boards in ngspice; ngspice: --monte-carlo boards in ngspice",
+        help="linear (default): sensitivities per conduction state in numpy, --linear-boards "
+        "boards in numpy, the choice confirmed on 200 boards in ngspice; ngspice: "
+        "--monte-carlo boards in ngspice",
     )
     p.add_argument(
         "--linear-boards",

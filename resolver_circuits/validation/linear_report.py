@@ -52,6 +52,8 @@ def method_section(trial: Trial) -> dict[str, object]:
         "missed_by_linear": check.missed if check else None,
         "yield_lower_95": _r(evidence.yield_lower_95),
         "sensitivity_boards": evidence.sensitivity_boards,
+        "sensitivity_method": evidence.sensitivity_method,
+        "crossing_points_per_state": evidence.critical_points,
         "fell_back_to_ngspice": evidence.fell_back,
     }
 
@@ -82,9 +84,15 @@ def method_lines(trial: Trial) -> list[str]:
     if evidence is None:
         return ["Yield method: ngspice (every board drawn in ngspice).", ""]
     check = evidence.confirmation
+    found = (
+        "per conduction state in numpy, "
+        f"{evidence.critical_points} points near a crossing modelled per pattern"
+        if evidence.sensitivity_method == "numpy"
+        else "measured in ngspice by finite differences"
+    )
     lines = [
         f"Yield method: linear. {evidence.linear.draws} boards scored by the linear model "
-        "(sensitivities measured in ngspice, shared by candidates with identical values); "
+        f"(sensitivities {found}, shared by candidates with identical values); "
         f"Clopper-Pearson 95% lower bound on the yield {evidence.yield_lower_95:.2%}.",
     ]
     if check is not None:

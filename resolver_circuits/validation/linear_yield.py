@@ -9,19 +9,20 @@ score by more than ``AGREEMENT_PCT_FS``, or ngspice fails a board the linear mod
 linear model is not trusted for that candidate: it falls back to the ngspice Monte Carlo
 (``validation.montecarlo``, today's method) and the evidence says so.
 
-Where the linear model breaks: a board's offsets shift every rectifier's zero crossing, so at
+Where one linear model breaks: a board's offsets shift every rectifier's zero crossing, so at
 points where a node argument is within reach of zero (the crossing points, the box vertices with
-a zero tension, torques near the origin) a diode can hand over and the one-sided slope measured
-at ``Parameter.high`` is not the slope on the other side. Those points are not modelled apart;
-the confirmation runs every point of the worst boards in ngspice, which is where a wrong slope
-would show, and the fallback catches it (docs/validation.md gives the measured disagreement).
+a zero tension, torques near the origin) a diode can hand over. Those points are modelled per
+conduction pattern (``validation.conduction``): each board takes, at each such point, the
+pattern its own values make consistent, so the model holds across the crossing. The
+confirmation still runs every point of the worst boards in ngspice, and the fallback catches
+what the model misses (docs/validation.md gives the measured disagreement).
 """
 
 from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -98,8 +99,11 @@ class LinearEvidence:
     Attributes:
         linear: the linear Monte Carlo (its scores, possibly stopped early).
         yield_lower_95: the Clopper-Pearson 95% lower bound on its yield.
-        sensitivity_boards: ngspice boards its sensitivities took (0: shared with a candidate
-            of identical values).
+        sensitivity_boards: ngspice boards its sensitivities took (0: found in numpy, or
+            shared with a candidate of identical values).
+        sensitivity_method: ``numpy`` (per conduction state) or ``ngspice`` (finite
+            differences, for a netlist outside the DC solver's subset).
+        critical_points: points near a crossing modelled per conduction pattern.
         confirmation: the ngspice check (None unless the linear yield passed).
         fell_back: the confirmation disagreed and the ngspice Monte Carlo decided.
         sensitivities: the bench's sensitivities (for the worst-case bound of the same bench).
@@ -111,6 +115,8 @@ class LinearEvidence:
     confirmation: Confirmation | None
     fell_back: bool
     sensitivities: Sensitivities
+    sensitivity_method: str = "numpy"
+    critical_points: int = 0
 
     @property
     def linear_passed(self) -> bool:
@@ -166,8 +172,10 @@ def linear_yield(
     )
     bound = yield_lower_bound(mc.draws - mc.failures, mc.draws)
     measured = shared.ngspice_boards - before
-    evidence = LinearEvidence(mc, bound, measured, None, False, sensitivities)
+    evidence = LinearEvidence(
+        mc, bound, measured, None, False, sensitivities, found.method, found.critical_points
+    )
     if not evidence.linear_passed:
         return evidence
     confirmation = confirm(bench, model, mc, shared.jobs, shared.scheduler)
-    return LinearEvidence(mc, bound, measured, confirmation, False, sensitivities)
+    return replace(evidence, confirmation=confirmation)
