@@ -176,7 +176,11 @@ def test_validate_by_the_linear_model_reports_its_confirmation_in_ngspice(tmp_pa
     mc = metrics["monte_carlo"]
     assert mc["method"] == "linear" and mc["linear_boards"] == mc["draws"] == 5000
     assert mc["confirmed_boards"] == 200 and mc["missed_by_linear"] == 0
-    assert 0.0 <= mc["max_linearisation_error_pct_fs"] <= 0.02
+    # sensitivities per conduction state in numpy: no ngspice board, the crossings modelled
+    assert mc["sensitivity_method"] == "numpy" and mc["sensitivity_boards"] == 0
+    assert mc["crossing_points_per_state"] > 0
+    # the limit is 0.02% FS; per conduction state the model does ten times better
+    assert 0.0 <= mc["max_linearisation_error_pct_fs"] <= 0.002
     assert mc["max_linearisation_error_worst_boards_pct_fs"] <= mc["max_linearisation_error_pct_fs"]
     # 5,000 clean boards bound the yield at 99.93%: the 99% goal is met by the bound
     assert mc["yield"] == 1.0 and 0.999 < mc["yield_lower_95"] < 1.0
