@@ -5,12 +5,20 @@ tests/test_linear_mc.py."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
+from resolver_circuits.circuit.compile import build
+from resolver_circuits.spec import builtin
 from resolver_circuits.spice.flat import ElementKind, UnsupportedNetlist, flatten, number
 from resolver_circuits.spice.mna import DcSystem, Derivative
 from resolver_circuits.validation.board_streams import uniform_doubles
+from resolver_circuits.validation.conduction import solved_errors
+from resolver_circuits.validation.draws import BoardSetup
+from resolver_circuits.validation.linear_mc import bench_model, board_draws
+from resolver_circuits.validation.montecarlo import bench_of
 
 # the precision rectifier of a node stage: -O+(u) at neg, +O-(u) at pos (R3 = R4 = R5)
 RECTIFIER = """* test rectifier
@@ -93,3 +101,19 @@ def test_bulk_uniform_doubles_are_numpys_per_board_streams(seed: int) -> None:
         for k in indices
     ]
     np.testing.assert_array_equal(uniform_doubles(seed, indices, 7), np.array(expected))
+
+
+def test_each_board_takes_its_own_conduction_pattern_at_the_crossings() -> None:
+    # drawn offsets move every crossing: the piecewise model must follow each board's own
+    # patterns (solved exactly in numpy here; against ngspice in test_linear_mc)
+    result = build(builtin("one-dof"))
+    bench = bench_of(result, BoardSetup.of(result.circuit.options, (0.0, 70.0)), 40)
+    found = bench_model(bench)
+    assert found.method == "numpy" and found.model.crossings is not None
+    temperature_c, values = board_draws(bench.params, bench.setup, 0, range(6))
+    predicted = found.model.errors(values)
+    nominal_only = replace(found.model, crossings=None).errors(values)
+    for row in range(6):
+        exact = solved_errors(bench, values[row], float(temperature_c[row]))
+        np.testing.assert_allclose(predicted[row], exact, atol=1e-3)
+    assert not np.array_equal(predicted, nominal_only)  # boards left the nominal patterns

@@ -120,8 +120,9 @@ def _table(rows: list[Row], sim: Simulation, plots: list[str]) -> str:
     )
     lines += [
         "",
-        f"Parts chosen from up to {draws} boards per candidate by the linear model (sensitivities "
-        "per conduction state in numpy; the choice confirmed on 200 boards in ngspice, docs/validation.md); "
+        f"Parts chosen from up to {draws} boards per candidate by the linear model "
+        "(sensitivities per conduction state in numpy; the choice confirmed on 200 boards in "
+        "ngspice, docs/validation.md); "
         "`resolver-circuits validate NAME -o DIR --monte-carlo 1000 --yield-method ngspice` "
         "is the deep check in ngspice.",
     ]

@@ -33,9 +33,9 @@ from resolver_circuits.validation.board_streams import uniform_doubles
 from resolver_circuits.validation.conduction import (
     ConductionModel,
     CriticalPoint,
-    CrossingTable,
     conduction_model,
 )
+from resolver_circuits.validation.crossing_table import CrossingTable
 from resolver_circuits.validation.draws import (
     ROOM_C,
     BoardSetup,
