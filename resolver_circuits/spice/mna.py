@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -44,6 +45,7 @@ THERMAL_V = 0.0258642  # kT/q at ngspice's default 27 C
 ON_CURRENT_A = 1e-4
 MAX_FLIPS = 60
 SIMULTANEOUS_FLIPS = 8
+_Factors: TypeAlias = tuple[Any, "FloatArray", "FloatArray", "FloatArray"]  # LU, w, select, b_d
 MARGIN_TOL_V = 1e-5  # 20 nA in an ON 1N4148: the dead zone at a crossing, not a flip
 
 
@@ -115,6 +117,7 @@ class DcSystem:
         self._incidence = self._diode_incidence()
         self._companions()
         self.matrix, self.rhs = self.stamp({k: e.value for k, e in enumerate(bench)})
+        self._cache: dict[tuple[bytes, tuple[int, ...]], _Factors] = {}
 
     def _index(self, name: str) -> int:
         return next(k for k, e in enumerate(self.elements) if e.name == name)
@@ -264,20 +267,30 @@ class DcSystem:
         """The outputs (rows ``outputs``) and margins at K points in one pattern ``on`` (D,)
         and their sensitivities, by the adjoint: ``dq/dp = w_q . (db/dp - dA/dp x)`` with
         ``A^T w_q`` the selector of quantity q."""
-        a, bd = self.state_matrix(on)
-        lu = linalg.lu_factor(a, check_finite=False)
+        lu, w, select, bd = self._factors(on, tuple(outputs))
         x = linalg.lu_solve(lu, self.rhs_of(inputs_v) + bd[:, None], check_finite=False)
-        side = np.where(on, 1.0, -1.0)
-        select = np.vstack([np.eye(self.size)[list(outputs)], side[:, None] * self._incidence.T])
-        w = linalg.lu_solve(lu, select.T, trans=1, check_finite=False)  # (n, T + D)
         count = len(stamps.db)
-        moved = (stamps.da @ x).reshape(count, self.size, -1)
-        r = stamps.db[:, :, None] - moved
-        dq = np.einsum("nq,pnk->pqk", w, r)
+        r = stamps.db[:, :, None] - (stamps.da @ x).reshape(count, self.size, -1)
+        dq = np.matmul(w.T, r)  # (P, T + D, K)
         q = select @ x
-        q[len(outputs) :] -= (side * self.v0)[:, None]
+        q[len(outputs) :] -= (np.where(on, 1.0, -1.0) * self.v0)[:, None]
         t = len(outputs)
         return StateSolution(q[:t], dq[:, :t], q[t:], dq[:, t:])
+
+    def _factors(self, on: BoolArray, outputs: tuple[int, ...]) -> _Factors:
+        """A pattern's LU, adjoint solutions and selector (they do not depend on the point;
+        kept for the other points in the same pattern)."""
+        key = (on.tobytes(), outputs)
+        if key not in self._cache:
+            a, bd = self.state_matrix(on)
+            lu = linalg.lu_factor(a, check_finite=False)
+            side = np.where(on, 1.0, -1.0)
+            select = np.vstack(
+                [np.eye(self.size)[list(outputs)], side[:, None] * self._incidence.T]
+            )
+            w = linalg.lu_solve(lu, select.T, trans=1, check_finite=False)  # (n, T + D)
+            self._cache[key] = (lu, w, select, bd)
+        return self._cache[key]
 
 
 def _conductance(a: FloatArray, i: int, j: int, g: float) -> None:

@@ -12,6 +12,8 @@ from resolver_circuits.spice.mna import MARGIN_TOL_V
 from resolver_circuits.validation.conduction import CriticalPoint
 from resolver_circuits.validation.montecarlo import FloatArray
 
+Band = tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]
+
 
 @dataclass(frozen=True)
 class CrossingTable:
@@ -21,68 +23,75 @@ class CrossingTable:
     Attributes:
         slopes_t: every pattern's error slopes (Q x T, P); errors_t: its errors (Q x T,).
         margin_slopes_t: every pattern's critical margins' slopes, concatenated (M, P);
-            margins_v: the margins (M,); margin_rows: each pattern's rows of them (Q, Dmax),
-            padded by repeating its first.
+            margins_v: the margins (M,).
+        margin_bands: the patterns with d critical margins, for each d: (patterns (Qd,),
+            their margins' rows (Qd, d)).
+        point_bands: the critical points with k patterns, for each k: (their positions
+            (Ck,), their patterns (Ck, k)).
+        columns: the flat (point x tendon) error columns of the critical points (C x T,);
+        tendons: T.
         Slopes are float32 (the scoring is a matrix product; 7 digits of a slope are far
         below the 0.02% FS the confirmation resolves).
-        groups: each critical point's patterns (C, K), padded with -1.
-        columns: the flat (point x tendon) error columns of the critical points (C x T,).
     """
 
-    slopes_t: FloatArray
+    slopes_t: npt.NDArray[np.float32]
     errors_t: FloatArray
-    margin_slopes_t: FloatArray
+    margin_slopes_t: npt.NDArray[np.float32]
     margins_v: FloatArray
-    margin_rows: npt.NDArray[np.intp]
-    groups: npt.NDArray[np.intp]
+    margin_bands: tuple[Band, ...]
+    point_bands: tuple[Band, ...]
     columns: npt.NDArray[np.intp]
+    tendons: int
 
     @classmethod
     def of(cls, critical: tuple[CriticalPoint, ...], tendons: int) -> CrossingTable:
         patterns = [p for c in critical for p in c.patterns]
         sizes = [len(p.margins_v) for p in patterns]
-        width = max((len(c.patterns) for c in critical), default=0)
-        groups = np.full((len(critical), width), -1, dtype=np.intp)
-        first = 0
-        for row, c in enumerate(critical):
-            groups[row, : len(c.patterns)] = np.arange(first, first + len(c.patterns))
-            first += len(c.patterns)
         starts = np.cumsum([0, *sizes[:-1]]).astype(np.intp)
-        rows = np.array(
-            [
-                [a + min(k, n - 1) for k in range(max(sizes))]
-                for a, n in zip(starts, sizes, strict=True)
-            ]
-        )
+        firsts = np.cumsum([0, *[len(c.patterns) for c in critical[:-1]]]).astype(np.intp)
         return cls(
             np.concatenate([p.slopes.T for p in patterns]).astype(np.float32),
             np.concatenate([p.errors_pct_fs for p in patterns]),
             np.concatenate([p.margin_slopes.T for p in patterns]).astype(np.float32),
             np.concatenate([p.margins_v for p in patterns]),
-            rows.astype(np.intp),
-            groups,
+            _bands(starts, np.array(sizes)),
+            _bands(firsts, np.array([len(c.patterns) for c in critical])),
             np.array([c.point * tendons + t for c in critical for t in range(tendons)]),
+            tendons,
         )
 
     def apply(self, values: FloatArray, flat: npt.NDArray[np.float32]) -> None:
         """Replace, in boards' flat errors (B, N x T), each critical point's errors by those
         of the pattern its values take: the one whose least margin is largest (a board with
         no consistent pattern found gets the largest error of the point's patterns)."""
-        count, points = len(values), len(self.groups)
-        cast = values.T.astype(self.slopes_t.dtype)
+        count = len(values)
+        cast = values.T.astype(np.float32)
         margins = self.margin_slopes_t @ cast
         margins += self.margins_v[:, None]
-        least = margins[self.margin_rows].min(axis=1)  # (Q, B)
-        valid = self.groups >= 0
-        padded = np.where(valid[:, :, None], least[np.maximum(self.groups, 0)], -np.inf)
-        slot = np.argmax(padded, axis=1)  # (C, B)
-        errors = (self.slopes_t @ cast).reshape(len(least), -1, count)
-        errors += self.errors_t.reshape(len(least), -1)[:, :, None]
-        lost = np.take_along_axis(padded, slot[:, None, :], axis=1)[:, 0] < -MARGIN_TOL_V
-        if lost.any():
-            sizes = np.abs(errors).max(axis=1)
-            worst = np.where(valid[:, :, None], sizes[np.maximum(self.groups, 0)], -np.inf)
-            slot = np.where(lost, np.argmax(worst, axis=1), slot)
-        chosen = np.take_along_axis(self.groups, slot, axis=1)  # (C, B)
-        picked = np.take_along_axis(errors, chosen[:, None, :], axis=0)  # (C, T, B)
-        flat[:, self.columns] = picked.reshape(points * errors.shape[1], count).T
+        patterns, points = len(self.errors_t) // self.tendons, len(self.columns) // self.tendons
+        least = np.empty((patterns, count), dtype=np.float32)
+        for which, rows in self.margin_bands:
+            least[which] = margins[rows].min(axis=1)
+        errors = (self.slopes_t @ cast).reshape(patterns, self.tendons, count)
+        errors += self.errors_t.reshape(patterns, self.tendons)[:, :, None]
+        picked = np.empty((points, self.tendons, count), dtype=np.float32)
+        for where, groups in self.point_bands:
+            candidates = least[groups]  # (Ck, k, B)
+            slot = np.argmax(candidates, axis=1)
+            lost = np.take_along_axis(candidates, slot[:, None, :], axis=1)[:, 0] < -MARGIN_TOL_V
+            if lost.any():
+                sizes = np.abs(errors[groups]).max(axis=2)  # (Ck, k, B)
+                slot = np.where(lost, np.argmax(sizes, axis=1), slot)
+            chosen = np.take_along_axis(groups, slot, axis=1)  # (Ck, B)
+            picked[where] = np.take_along_axis(errors, chosen[:, None, :], axis=0)
+        flat[:, self.columns] = picked.reshape(-1, count).T
+
+
+def _bands(starts: npt.NDArray[np.intp], sizes: npt.NDArray[np.intp]) -> tuple[Band, ...]:
+    """Consecutive runs ``starts[i] .. starts[i] + sizes[i] - 1`` grouped by their size:
+    (the runs' positions, their members (runs, size)) for each size."""
+    bands = []
+    for size in np.unique(sizes):
+        where = np.flatnonzero(sizes == size)
+        bands.append((where, starts[where][:, None] + np.arange(size)[None, :]))
+    return tuple(bands)
