@@ -7,6 +7,7 @@ controllable structure matrix and lowers it to an op-amp circuit.
 
 from __future__ import annotations
 
+import resolver_circuits._blas  # noqa: F401 (before numpy: one BLAS thread by default)
 from resolver_circuits.core.motors import Motors
 from resolver_circuits.core.resolver import Resolver, derive
 from resolver_circuits.core.structure import Structure
