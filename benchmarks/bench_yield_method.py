@@ -9,7 +9,7 @@ matrices, n = 2..8), with each pick's 95% lower bound (linear) and ngspice yield
 difference can be read against the confidence bound. Each row prints as soon as it is measured.
 
 Run: ``.venv/bin/python benchmarks/bench_yield_method.py`` (speed, the four built-ins);
-``--agreement N`` adds the 1,000-board comparison on the built-ins and N random structures
+``--linear-only`` times the linear choice alone; ``--agreement N`` adds the 1,000-board comparison on the built-ins and N random structures
 (minutes per structure); ``--only NAME`` limits to one built-in; ``--ngspice-draws`` changes
 the ngspice reference's boards.
 """
@@ -53,7 +53,7 @@ def _evidence(choice: Choice) -> str:
     return text + (" (fell back)" if linear.fell_back else "")
 
 
-def speed(names: list[str]) -> None:
+def speed(names: list[str], linear_only: bool = False) -> None:
     print(
         "| structure | linear (s) | parts | ngspice 200 (s) | parts | ratio | linear evidence "
         "| load |"
@@ -62,6 +62,13 @@ def speed(names: list[str]) -> None:
     for name in names:
         spec = builtin(name)
         linear, linear_s = _timed(spec, STUDY)
+        if linear_only:
+            print(
+                f"| {name} | {linear_s:.1f} | {_pick(linear)} | - | - | - | "
+                f"{_evidence(linear)} | {os.getloadavg()[0]:.1f} |",
+                flush=True,
+            )
+            continue
         ngspice, ngspice_s = _timed(spec, replace(STUDY, yield_method=YieldMethod.NGSPICE))
         print(
             f"| {name} | {linear_s:.1f} | {_pick(linear)} | {ngspice_s:.1f} | {_pick(ngspice)} "
@@ -106,6 +113,7 @@ def main() -> None:
     parser.add_argument("--agreement", type=int, default=-1, metavar="N")
     parser.add_argument("--ngspice-draws", type=int, default=1000)
     parser.add_argument("--skip-speed", action="store_true")
+    parser.add_argument("--linear-only", action="store_true", help="speed: no ngspice choice")
     parser.add_argument("--random-only", action="store_true", help="agreement: no built-ins")
     parser.add_argument("--skip", type=int, default=0, help="agreement: random ones to skip")
     args = parser.parse_args()
@@ -116,7 +124,7 @@ def main() -> None:
         flush=True,
     )
     if not args.skip_speed:
-        speed(names)
+        speed(names, args.linear_only)
     if args.agreement >= 0:
         known = [] if args.random_only else [builtin(n) for n in names]
         agreement(known + random_specs(args.agreement)[args.skip :], args.ngspice_draws)
