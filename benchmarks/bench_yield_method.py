@@ -9,9 +9,9 @@ matrices, n = 2..8), with each pick's 95% lower bound (linear) and ngspice yield
 difference can be read against the confidence bound. Each row prints as soon as it is measured.
 
 Run: ``.venv/bin/python benchmarks/bench_yield_method.py`` (speed, the four built-ins);
-``--linear-only`` times the linear choice alone; ``--agreement N`` adds the 1,000-board comparison on the built-ins and N random structures
-(minutes per structure); ``--only NAME`` limits to one built-in; ``--ngspice-draws`` changes
-the ngspice reference's boards.
+``--linear-only`` times the linear choice alone; ``--agreement N`` adds the 1,000-board
+comparison on the built-ins and N random structures (minutes per structure); ``--only NAME``
+limits to one built-in; ``--ngspice-draws`` changes the ngspice reference's boards.
 """
 
 from __future__ import annotations
