@@ -176,3 +176,23 @@ def test_a_disagreeing_confirmation_falls_back_to_the_ngspice_monte_carlo(
     assert trial.monte_carlo is not None and trial.monte_carlo.draws == 20  # ngspice's
     assert trial.passed == trial.monte_carlo.passed
     assert method_section(trial)["fell_back_to_ngspice"] is True
+
+
+def test_a_netlist_outside_the_dc_subset_takes_the_ngspice_sensitivities(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from resolver_circuits.spice.flat import UnsupportedNetlist
+    from resolver_circuits.validation import linear_mc
+
+    bench = _bench("TL074BC")
+
+    def refuse(_: Bench) -> None:
+        raise UnsupportedNetlist("element 'bgm' is outside the DC subset")
+
+    measured = _synthetic(bench)
+    monkeypatch.setattr(linear_mc, "conduction_model", refuse)
+    monkeypatch.setattr(linear_mc, "measured_sensitivities", lambda *_: measured)
+    shared = SharedWork()
+    found = shared.of(bench)
+    assert found.method == "ngspice" and found.sensitivities is measured
+    assert found.model.crossings is None and shared.ngspice_boards == measured.boards

@@ -122,6 +122,9 @@ def _setup(bench: Bench) -> _Setup:
     system = _system(bench, nominal)
     derivatives = []
     for k, p in enumerate(bench.params):
+        if p.high == 0.0:  # a part that cannot vary (a zero datasheet limit)
+            derivatives.append(Derivative(()))
+            continue
         values = zero.copy()
         values[k] = p.high
         moved = flatten(bench.netlist(values, ROOM_C), iface.subckt).elements

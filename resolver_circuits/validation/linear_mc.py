@@ -276,7 +276,7 @@ def bench_model(bench: Bench, jobs: int = 2, scheduler: str | None = None) -> Be
     outside the DC subset."""
     try:
         found: ConductionModel = conduction_model(bench)
-    except UnsupportedNetlist:
+    except (UnsupportedNetlist, np.linalg.LinAlgError):  # outside the subset, or singular
         measured = measured_sensitivities(bench, jobs, scheduler)
         return BenchModel(LinearModel.of(measured), measured, "ngspice", 0)
     sensitivities = Sensitivities(found.nominal_pct_fs, found.slopes, 0)
