@@ -1,9 +1,12 @@
-"""A linearised Monte Carlo in numpy: ngspice's sensitivities, many boards, chunked.
+"""A linearised Monte Carlo in numpy: sensitivities per conduction state, many boards, chunked.
 
 To first order every output's error at every point is linear in a board's parameter values
 (``validation.draws``): ``e(v) = e0 + S v``, with ``e0`` the nominal board's error and ``S`` the
-slopes that ``validation.sensitivity.measured_sensitivities`` measures in ngspice (``P + 1``
-boards). A board's score is its max ``|e|`` over the points and outputs, as in ngspice.
+slopes ``validation.conduction`` finds in numpy (``bench_model``; for a netlist outside its DC
+subset, ``validation.sensitivity.measured_sensitivities`` measures them in ngspice, ``P + 1``
+boards). At the points near a crossing each board takes the errors of the conduction pattern
+its values make consistent (``validation.crossing_table``). A board's score is its max ``|e|``
+over the points and outputs, as in ngspice.
 
 Draws are today's draws: board ``k`` of root ``seed`` is seeded by the ``k``-th child of
 ``numpy.random.SeedSequence(seed)`` (``board_seed``) and drawn by ``validation.draws`` (its
@@ -16,7 +19,7 @@ With a Dask ``scheduler`` each chunk is one task (``validation.parallel.parallel
 Sensitivities depend only on the circuit's values, the op-amp model and the bench (points,
 fixture), not on the tolerances a candidate's parts draw from: ``SharedWork`` keys them
 by the nominal board's netlist and the bench, so candidates with identical values share one
-ngspice run (a grade or resistor family only rescales the ranges the values are drawn from).
+model (a grade or resistor family only rescales the ranges the values are drawn from).
 """
 
 from __future__ import annotations
