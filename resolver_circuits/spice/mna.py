@@ -93,7 +93,6 @@ class DcSystem:
         loads_ohm: Mapping[str, float],
     ) -> None:
         bench = list(flat.elements)
-        self.board = len(bench)
         for pin, volts in supplies.items():
             bench.append(Element(ElementKind.VOLTAGE, f"vsup_{pin}", (pin, GROUND), volts))
         for pin in inputs:
