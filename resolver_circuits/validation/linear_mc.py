@@ -1,9 +1,12 @@
-"""A linearised Monte Carlo in numpy: ngspice's sensitivities, many boards, chunked.
+"""A linearised Monte Carlo in numpy: sensitivities per conduction state, many boards, chunked.
 
 To first order every output's error at every point is linear in a board's parameter values
 (``validation.draws``): ``e(v) = e0 + S v``, with ``e0`` the nominal board's error and ``S`` the
-slopes that ``validation.sensitivity.measured_sensitivities`` measures in ngspice (``P + 1``
-boards). A board's score is its max ``|e|`` over the points and outputs, as in ngspice.
+slopes ``validation.conduction`` finds in numpy (``bench_model``; for a netlist outside its DC
+subset, ``validation.sensitivity.measured_sensitivities`` measures them in ngspice, ``P + 1``
+boards). At the points near a crossing each board takes the errors of the conduction pattern
+its values make consistent (``validation.crossing_table``). A board's score is its max ``|e|``
+over the points and outputs, as in ngspice.
 
 Draws are today's draws: board ``k`` of root ``seed`` is seeded by the ``k``-th child of
 ``numpy.random.SeedSequence(seed)`` (``board_seed``) and drawn by ``validation.draws`` (its
@@ -16,7 +19,7 @@ With a Dask ``scheduler`` each chunk is one task (``validation.parallel.parallel
 Sensitivities depend only on the circuit's values, the op-amp model and the bench (points,
 fixture), not on the tolerances a candidate's parts draw from: ``SharedWork`` keys them
 by the nominal board's netlist and the bench, so candidates with identical values share one
-ngspice run (a grade or resistor family only rescales the ranges the values are drawn from).
+model (a grade or resistor family only rescales the ranges the values are drawn from).
 """
 
 from __future__ import annotations
@@ -26,7 +29,16 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
+from resolver_circuits.spice.flat import UnsupportedNetlist
+from resolver_circuits.validation.board_streams import uniform_doubles
+from resolver_circuits.validation.conduction import (
+    ConductionModel,
+    CriticalPoint,
+    conduction_model,
+)
+from resolver_circuits.validation.crossing_table import CrossingTable
 from resolver_circuits.validation.draws import (
     ROOM_C,
     BoardSetup,
@@ -57,29 +69,42 @@ def board_seed(seed: int, index: int) -> np.random.SeedSequence:
 @dataclass(frozen=True)
 class LinearModel:
     """The linear error model of one bench: nominal errors (N x tendons, flattened) and slopes
-    (P, N x tendons), % FS per unit of each parameter."""
+    (P, N x tendons), % FS per unit of each parameter; at the critical points near a crossing,
+    the errors of the conduction pattern each board takes (``validation.conduction``).
+    Slopes are float32 for the matrix products (a slope's 7 digits lie far below the 0.02% FS
+    the ngspice confirmation resolves); errors are summed in float32 too (1e-8% FS)."""
 
     nominal_pct_fs: FloatArray
-    slopes: FloatArray
+    slopes: npt.NDArray[np.float32]
     shape: tuple[int, int]
+    crossings: CrossingTable | None = None
 
     @classmethod
-    def of(cls, sensitivities: Sensitivities) -> LinearModel:
+    def of(
+        cls, sensitivities: Sensitivities, critical: tuple[CriticalPoint, ...] = ()
+    ) -> LinearModel:
         e0 = np.nan_to_num(sensitivities.nominal_pct_fs, nan=np.inf)
         slopes = sensitivities.slopes
-        return cls(e0.ravel(), slopes.reshape(len(slopes), -1), (e0.shape[0], e0.shape[1]))
+        table = CrossingTable.of(critical, e0.shape[1]) if critical else None
+        flat = slopes.reshape(len(slopes), -1).astype(np.float32)
+        return cls(e0.ravel(), flat, (e0.shape[0], e0.shape[1]), table)
+
+    def _flat(self, values: FloatArray) -> npt.NDArray[np.float32]:
+        flat: npt.NDArray[np.float32] = values.astype(np.float32) @ self.slopes
+        flat += self.nominal_pct_fs.astype(np.float32)
+        if self.crossings is not None:
+            self.crossings.apply(values, flat)
+        return flat
 
     def errors(self, values: FloatArray) -> FloatArray:
         """Signed errors (B, N, tendons) of boards with values (B, P), % FS."""
-        flat = values @ self.slopes + self.nominal_pct_fs
-        return flat.reshape(len(values), *self.shape)
+        return self._flat(values).astype(np.float64).reshape(len(values), *self.shape)
 
     def scores(self, values: FloatArray) -> FloatArray:
         """Each board's max |error| over points and outputs, % FS (B,)."""
-        flat = values @ self.slopes
-        flat += self.nominal_pct_fs
+        flat = self._flat(values)
         np.abs(flat, out=flat)
-        return flat.max(axis=1) if flat.shape[1] else np.zeros(len(values))
+        return flat.max(axis=1).astype(np.float64) if flat.shape[1] else np.zeros(len(values))
 
 
 Units = tuple[FloatArray, FloatArray, FloatArray]
@@ -87,23 +112,23 @@ Units = tuple[FloatArray, FloatArray, FloatArray]
 
 def unit_draws(size: int, setup: BoardSetup, seed: int, indices: Sequence[int]) -> Units:
     """Boards ``indices``' temperatures (B,) and unit deviates u1, u2 (B, size): the numbers
-    ``validation.draws.draw_values`` draws from each board's own seed. A uniform board is one
-    call for all its doubles (``Generator.uniform`` is ``low + (high - low) * random()``)."""
+    ``validation.draws.draw_values`` draws from each board's own seed. A uniform board's
+    draws are its first ``1 + 2 size`` doubles (``Generator.uniform`` is
+    ``low + (high - low) * random()``), computed for all boards at once
+    (``validation.board_streams``); a normal board is drawn by its own generator."""
     count = len(indices)
-    temperature_c, u1, u2 = np.empty(count), np.empty((count, size)), np.empty((count, size))
     low, high = setup.temperature_c
-    uniform = setup.distribution is Distribution.UNIFORM
+    if setup.distribution is Distribution.UNIFORM:
+        doubles = uniform_doubles(seed, np.asarray(indices), 1 + 2 * size)
+        u1 = -1.0 + 2.0 * doubles[:, 1 : size + 1]
+        u2 = -1.0 + 2.0 * doubles[:, size + 1 :]
+        return low + (high - low) * doubles[:, 0], u1, u2
+    temperature_c, u1, u2 = np.empty(count), np.empty((count, size)), np.empty((count, size))
     for row, index in enumerate(indices):
         rng = np.random.default_rng(board_seed(seed, index))
-        if uniform:
-            doubles = rng.random(1 + 2 * size)
-            temperature_c[row] = low + (high - low) * doubles[0]
-            u1[row] = -1.0 + 2.0 * doubles[1 : size + 1]
-            u2[row] = -1.0 + 2.0 * doubles[size + 1 :]
-        else:
-            temperature_c[row] = rng.uniform(low, high)
-            u1[row] = setup.distribution.deviates(rng, size)
-            u2[row] = setup.distribution.deviates(rng, size)
+        temperature_c[row] = rng.uniform(low, high)
+        u1[row] = setup.distribution.deviates(rng, size)
+        u2[row] = setup.distribution.deviates(rng, size)
     return temperature_c, u1, u2
 
 
@@ -232,27 +257,57 @@ def values_key(bench: Bench) -> str:
     return digest.hexdigest()
 
 
+@dataclass(frozen=True)
+class BenchModel:
+    """A bench's linear model and the sensitivities it came from.
+
+    Attributes:
+        model: the linear model; sensitivities: every point in its nominal pattern.
+        method: ``numpy`` (``validation.conduction``, per conduction state) or ``ngspice``
+            (finite differences, ``validation.sensitivity``: a netlist outside the DC subset).
+        critical_points: points near a crossing modelled per conduction pattern.
+    """
+
+    model: LinearModel
+    sensitivities: Sensitivities
+    method: str
+    critical_points: int
+
+
+def bench_model(bench: Bench, jobs: int = 2, scheduler: str | None = None) -> BenchModel:
+    """The bench's model: per conduction state in numpy, or in ngspice when the netlist is
+    outside the DC subset."""
+    try:
+        found: ConductionModel = conduction_model(bench)
+    except (UnsupportedNetlist, np.linalg.LinAlgError):  # outside the subset, or singular
+        measured = measured_sensitivities(bench, jobs, scheduler)
+        return BenchModel(LinearModel.of(measured), measured, "ngspice", 0)
+    sensitivities = Sensitivities(found.nominal_pct_fs, found.slopes, 0)
+    model = LinearModel.of(sensitivities, found.critical)
+    return BenchModel(model, sensitivities, "numpy", len(found.critical))
+
+
 @dataclass
 class SharedWork:
-    """What the candidates of one part choice share: sensitivities by the circuit's values
-    (``values_key``), measured once each in ngspice, and the boards' unit draws.
+    """What the candidates of one part choice share: models by the circuit's values
+    (``values_key``), found once each, and the boards' unit draws.
 
     Attributes:
         jobs, scheduler: how the ngspice boards run (``montecarlo.board_errors``).
-        found: key -> sensitivities measured so far; ngspice_boards: boards run for them.
+        found: key -> the bench models found so far; ngspice_boards: boards run for them.
         draws: the unit draws of the boards scored so far.
     """
 
     jobs: int = 2
     scheduler: str | None = None
-    found: dict[str, Sensitivities] = field(default_factory=dict)
+    found: dict[str, BenchModel] = field(default_factory=dict)
     ngspice_boards: int = 0
     draws: DrawCache = field(default_factory=DrawCache)
 
-    def of(self, bench: Bench) -> Sensitivities:
-        """The bench's sensitivities: cached, or measured now."""
+    def of(self, bench: Bench) -> BenchModel:
+        """The bench's model: cached, or found now."""
         key = values_key(bench)
         if key not in self.found:
-            self.found[key] = measured_sensitivities(bench, self.jobs, self.scheduler)
-            self.ngspice_boards += self.found[key].boards
+            self.found[key] = bench_model(bench, self.jobs, self.scheduler)
+            self.ngspice_boards += self.found[key].sensitivities.boards
         return self.found[key]
