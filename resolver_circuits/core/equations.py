@@ -54,21 +54,29 @@ class EquationFinder:
             budget -= comb(len(self.block.joints), size)
             if budget < 0:
                 break
-            for subset in combinations(self.block.joints, size):
-                equation = self._from_rows(subset, outside)
+            subsets = list(combinations(self.block.joints, size))
+            for subset, ranked in zip(subsets, self._rank_ok(subsets, outside), strict=True):
+                equation = self._from_rows(subset, outside) if ranked else None
                 if equation is not None and self._splits(equation, group):
                     found.append(equation)
             if found:
                 return found[:MAX_CANDIDATES]
         return list(self._two_tendon_equations(group, other))[:MAX_CANDIDATES]
 
+    def _rank_ok(self, subsets: list[tuple[int, ...]], outside: list[int]) -> list[bool]:
+        """Whether each subset's rows, restricted to ``outside``, have rank one less than
+        their count (a float pre-check of ``_from_rows``, all subsets of one size at once)."""
+        if not outside or not subsets:
+            return [True] * len(subsets)
+        blocks = self._array[np.array(subsets)[:, :, None], np.array(outside)[None, None, :]]
+        ranks = np.linalg.matrix_rank(blocks)
+        return [int(r) == len(subsets[0]) - 1 for r in ranks]
+
     def _from_rows(self, subset: tuple[int, ...], outside: list[int]) -> Equation | None:
-        """The combination of exactly these rows that vanishes on ``outside``, if it is unique."""
+        """The combination of exactly these rows that vanishes on ``outside``, if it is unique
+        (the rows' rank on ``outside`` already checked by ``_rank_ok``)."""
         if not outside:
             return self.orient(self._unit_rows(subset)) if len(subset) == 1 else None
-        block = self._array[np.ix_(subset, outside)]
-        if np.linalg.matrix_rank(block) != len(subset) - 1:  # float pre-check, exact below
-            return None
         constraints: Matrix = tuple(
             tuple(self.structure.matrix[i][j] for i in subset) for j in outside
         )

@@ -39,6 +39,26 @@ FLIP_PASSES = 1
 
 
 @dataclass
+class _Solutions:
+    """``solve_junction`` for one ``plan``: the trial plans ask many of the same questions
+    (same target, same sources), each is solved once."""
+
+    basis: Basis
+    bounds: Bounds
+    memo: dict[tuple[bytes, tuple[Source, ...], frozenset[Source]], Weighted | None] = field(
+        default_factory=dict
+    )
+
+    def solve(
+        self, target: np.ndarray, sources: list[Source], penalised: frozenset[Source] = frozenset()
+    ) -> Weighted | None:
+        key = (np.asarray(target, dtype=float).tobytes(), tuple(sources), penalised)
+        if key not in self.memo:
+            self.memo[key] = solve_junction(self.basis, target, sources, self.bounds, penalised)
+        return self.memo[key]
+
+
+@dataclass
 class _State:
     """A plan under construction (local to one planning run)."""
 
@@ -46,6 +66,7 @@ class _State:
     basis: Basis
     bounds: Bounds
     forced: dict[int, int]
+    solutions: _Solutions
     sources: list[Source] = field(default_factory=list)
     junctions: list[Junction] = field(default_factory=list)
     inverters: list[Junction] = field(default_factory=list)
@@ -73,14 +94,15 @@ def plan(resolver: Resolver, basis: Basis, bounds: Bounds) -> Plan:
     Raises:
         CircuitError: a junction cannot be fed even with inverted inputs and branches.
     """
-    best = _plan_with(resolver, basis, bounds, {})
+    solutions = _Solutions(basis, bounds)
+    best = _plan_with(resolver, solutions, {})
     forced = {j.index: j.sigma for j in best.junctions if j.role is Role.NODE}
     for _ in range(FLIP_PASSES if len(best.inverters) > 1 else 0):
         improved = False
         for node in sorted(forced):
             trial_forced = {**forced, node: -forced[node]}
             try:
-                trial = _plan_with(resolver, basis, bounds, trial_forced)
+                trial = _plan_with(resolver, solutions, trial_forced)
             except CircuitError:
                 continue
             if (trial.opamps, trial.resistors) < (best.opamps, best.resistors):
@@ -92,8 +114,11 @@ def plan(resolver: Resolver, basis: Basis, bounds: Bounds) -> Plan:
     return best
 
 
-def _plan_with(resolver: Resolver, basis: Basis, bounds: Bounds, forced: dict[int, int]) -> Plan:
-    state = _State(resolver, basis, bounds, forced, pins_of(resolver.structure.n_joints))
+def _plan_with(resolver: Resolver, solutions: _Solutions, forced: dict[int, int]) -> Plan:
+    basis = solutions.basis
+    state = _State(
+        resolver, basis, solutions.bounds, forced, solutions, pins_of(resolver.structure.n_joints)
+    )
     pending = [node.index for node in resolver.nodes]
     while pending:
         if _plan_ready_nodes(state, pending):
@@ -123,7 +148,7 @@ def _plan_ready_nodes(state: _State, pending: list[int]) -> bool:
         best: tuple[int, int, Weighted] | None = None
         for sigma in _signs(state, node):
             target = sigma * state.basis.arguments[node]
-            inputs = solve_junction(state.basis, target, state.sources, state.bounds)
+            inputs = state.solutions.solve(target, state.sources)
             if inputs is not None and (best is None or len(inputs) < best[0]):
                 best = (len(inputs), sigma, inputs)
         if best is None:
@@ -158,7 +183,7 @@ def _best_inverters(state: _State, targets: list[np.ndarray]) -> tuple[list[Sour
     pool, penalised = [*state.sources, *candidates], frozenset(candidates)
     needs: list[tuple[tuple[Source, ...], int]] = []
     for position, target in enumerate(targets):
-        inputs = solve_junction(state.basis, target, pool, state.bounds, penalised)
+        inputs = state.solutions.solve(target, pool, penalised)
         used = tuple(s for s, _ in inputs or () if s in penalised)
         if used:
             needs.append((used, position))
@@ -191,7 +216,7 @@ def _plan_outputs(state: _State) -> None:
     while True:
         for tendon, target in targets.items():
             if tendon not in solved:
-                inputs = solve_junction(basis, target, state.sources, state.bounds)
+                inputs = state.solutions.solve(target, state.sources)
                 if inputs is not None:
                     solved[tendon] = inputs
         missing = [targets[t] for t in targets if t not in solved]

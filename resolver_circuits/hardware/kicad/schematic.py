@@ -10,6 +10,7 @@ three or more connections meet, as eeschema itself draws them.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from collections import Counter
 
@@ -39,23 +40,35 @@ def _effects(hidden: bool = False, justify: tuple[str, ...] = ()) -> list[Node]:
 
 
 def split_wires(wires: list[Wire], points: set[GridPoint]) -> list[Wire]:
-    """Wires cut at every connection point that lies inside them."""
+    """Wires cut at every connection point that lies inside them (only horizontal and
+    vertical wires are cut; the points are looked up by row and column)."""
+    by_x: dict[int, list[int]] = {}
+    by_y: dict[int, list[int]] = {}
+    for x, y in points:
+        by_x.setdefault(x, []).append(y)
+        by_y.setdefault(y, []).append(x)
+    for coordinates in (*by_x.values(), *by_y.values()):
+        coordinates.sort()
     out: list[Wire] = []
     for w in wires:
         (ax, ay), (bx, by) = w.a, w.b
-        inside = sorted(
-            p
-            for p in points
-            if p not in (w.a, w.b)
-            and min(ax, bx) <= p[0] <= max(ax, bx)
-            and min(ay, by) <= p[1] <= max(ay, by)
-            and (ax == bx or ay == by)
-        )
+        inside: list[GridPoint] = []
+        if ax == bx and ay != by:
+            inside = [(ax, y) for y in _between(by_x.get(ax, []), ay, by)]
+        elif ay == by and ax != bx:
+            inside = [(x, ay) for x in _between(by_y.get(ay, []), ax, bx)]
         if w.a > w.b:
             inside.reverse()
         chain = [w.a, *inside, w.b]
         out += [Wire(a, b) for a, b in itertools.pairwise(chain)]
     return out
+
+
+def _between(sorted_values: list[int], a: int, b: int) -> list[int]:
+    """The values strictly between a and b (ascending), from a sorted list."""
+    low, high = min(a, b), max(a, b)
+    start = bisect.bisect_right(sorted_values, low)
+    return sorted_values[start : bisect.bisect_left(sorted_values, high)]
 
 
 def _pins(item: Placed) -> list[GridPoint]:

@@ -125,11 +125,26 @@ def _flat(n: Node) -> str:
     return "(" + " ".join(_flat(x) for x in n) + ")"
 
 
+def _flat_once(n: Node, memo: dict[int, str]) -> str:
+    """``_flat(n)``, each list written once per ``dump`` (``memo`` by the list's id)."""
+    if not isinstance(n, list):
+        return _flat(n)
+    text = memo.get(id(n))
+    if text is None:
+        text = "(" + " ".join([_flat_once(x, memo) for x in n]) + ")"
+        memo[id(n)] = text
+    return text
+
+
 def dump(n: Node, indent: int = 0, keep: int = 0) -> str:
     """The text of a node: a list on one line when short, else its leading atoms and strings
     (and its first ``keep`` child lists) on the first line and each further child list on its
     own line, indented by two spaces."""
-    flat = _flat(n)
+    return _dump(n, indent, keep, {})
+
+
+def _dump(n: Node, indent: int, keep: int, memo: dict[int, str]) -> str:
+    flat = _flat_once(n, memo)
     if not isinstance(n, list) or len(flat) + 2 * indent <= _LINE:
         return flat
     lead = 0
@@ -138,9 +153,9 @@ def dump(n: Node, indent: int = 0, keep: int = 0) -> str:
     lead = min(lead + keep, len(n))
     if lead == len(n):
         return flat
-    first = " ".join(_flat(x) for x in n[:lead])
+    first = " ".join(_flat_once(x, memo) for x in n[:lead])
     pad = "  " * (indent + 1)
-    body = "".join(f"\n{pad}{dump(x, indent + 1)}" for x in n[lead:])
+    body = "".join(f"\n{pad}{_dump(x, indent + 1, 0, memo)}" for x in n[lead:])
     return f"({first}{body}\n{'  ' * indent})"
 
 
