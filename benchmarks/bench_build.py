@@ -15,7 +15,8 @@ number. The table gives the build success rate, op-amps against 2n + 1 (the inve
 difference: needed, as no plan works without them, or for accuracy, as they relieve
 cancellation; ``circuit.json`` -> ``inverter_reasons``), resistors, how often each technique
 was used (``orderable``: a value first realised outside its family's range, realised again),
-the nominal design error and the build time (median and worst, one process per core).
+the nominal design error and the build time (median and worst; ``--jobs`` joblib (loky)
+worker processes, each importing the package once).
 
 With ``--spice K`` the first K structures of every n are then validated in ngspice at
 ``--points`` DC points, with the ideal and with the TL07x-class model (typical parameters):
@@ -36,17 +37,19 @@ import csv
 import importlib.util
 import io
 import json
+import os
 import statistics
 import sys
 import tempfile
 import time
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from types import ModuleType
 from typing import Any
+
+import joblib
 
 TECHNIQUES = ("t-network", "scaled", "replanned", "dropped", "orderable")
 GRADE = "TL074C"
@@ -189,9 +192,11 @@ def spice_row(n: int, jobs: list[tuple[str, int, int]], points: int) -> str:
 
 
 def _use_checkout(root: str) -> None:
-    """Import ``resolver_circuits`` from ``root`` rather than the editable install."""
+    """Import ``resolver_circuits`` from ``root`` rather than the editable install (here and,
+    through ``PYTHONPATH``, in the worker processes)."""
     sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]
     sys.path.insert(0, root)
+    os.environ["PYTHONPATH"] = os.pathsep.join([root, os.environ.get("PYTHONPATH", "")])
 
 
 def _line(n: int, rows: list[Row], kinds: tuple[str, ...]) -> str:
@@ -236,7 +241,7 @@ def families(text: str) -> list[str]:
 
 
 def _family_table(
-    family: str, pool: ProcessPoolExecutor, ns: range, count: int, kinds: tuple[str, ...]
+    family: str, pool: joblib.Parallel, ns: range, count: int, kinds: tuple[str, ...]
 ) -> list[Row]:
     from resolver_circuits.parts.passives import RESISTORS
 
@@ -254,7 +259,7 @@ def _family_table(
     failures: list[Row] = []
     for n in ns:
         jobs = [(kinds[seed % len(kinds)], seed, n, family) for seed in range(count)]
-        rows = list(pool.map(build_one, jobs))
+        rows = list(pool(joblib.delayed(build_one)(job) for job in jobs))
         failures += [r for r in rows if r.reason]
         print(_line(n, rows, kinds), flush=True)
     return failures
@@ -279,7 +284,7 @@ def main() -> None:
     high = min(high, 8) if args.quick else high
     started = time.perf_counter()
     failures: list[tuple[str, Row]] = []
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+    with joblib.Parallel(n_jobs=args.jobs, backend="loky") as pool:
         for family in families(args.families):
             rows = _family_table(family, pool, range(low, high + 1), count, kinds)
             failures += [(family, r) for r in rows]
