@@ -236,6 +236,9 @@ def _option_cases() -> list[tuple[str, Case]]:
             ("--scheduler", "tcp://:1", "--scheduler is 'tcp://:1'"),
             ("--grade", "LM741", "LM741"),
             ("--resistors", "carbon", "carbon"),
+            ("--resistor-max-ohm", "1M", "--resistor-max-ohm is '1M'"),
+            ("--resistor-max-ohm", "5000", "--resistor-max-ohm is '5000'; expected more than"),
+            ("--resistor-max-ohm", "1e8", "--resistor-max-ohm is '1e8'"),
             ("--distribution", "cauchy", "invalid choice: 'cauchy'"),
             ("--opamp", "ua741", "invalid choice: 'ua741'"),
         ]:

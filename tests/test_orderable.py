@@ -15,12 +15,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from resolver_circuits.circuit.compile import build
+from resolver_circuits.circuit.model import PartKind
 from resolver_circuits.circuit.passes.loads import OutputLoad
 from resolver_circuits.circuit.realisation.values import realise, t_network
 from resolver_circuits.cli import main
 from resolver_circuits.core.samples import measured_arm_matrix, seeded_structure
 from resolver_circuits.parts.orderable import Ordering
 from resolver_circuits.parts.passives import RESISTORS, THIN_25
+from resolver_circuits.spec import builtin
 from tests.conftest import sample_spec
 
 #: The catalogue's cheapest family and its tightest (tolerance, then temperature coefficient).
@@ -169,7 +172,39 @@ def test_no_orderable_split_is_one_line_naming_the_stage(
     assert len(message.splitlines()) == 1
     assert message.startswith("resolver-circuits: error: stage ")
     assert "outside the thin-0.1-25 range 5.00k..1.00M Ohm" in message
-    assert "--resistors" in message and "circuit.resistor_max_ohm" in message
+    assert "choose a family with a wider range (--resistors: " in message
+    assert "thick-1 1.00..10.0M" in message
+    assert "--resistor-max-ohm" not in message  # the family makes nothing larger
+
+
+def test_the_hint_offers_the_largest_resistor_only_where_the_family_makes_larger(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(RESISTORS, THIN_25.key, replace(THIN_25, min_ohm=5e3))
+    text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
+    status, _ = _build(tmp_path, text, "--resistor-max-ohm", "500000")
+    message = capsys.readouterr().err.strip()
+    assert status == 2 and len(message.splitlines()) == 1
+    assert "raise --resistor-max-ohm (circuit.resistor_max_ohm, now 500k;" in message
+
+
+def _bom_ohms(out: Path) -> list[float]:
+    """Every resistor value the BOM orders (its Value column: ``10.0``, ``3.74k``, ``1.00M``)."""
+    scale = {"k": 1e3, "M": 1e6}
+    with (out / "bom.csv").open(encoding="utf-8") as handle:
+        values = [r["Value"] for r in csv.DictReader(handle) if r["Designators"].startswith("R")]
+    return [float(v[:-1]) * scale[v[-1]] if v[-1] in scale else float(v) for v in values]
+
+
+def test_resistor_max_ohm_caps_every_ordered_part(tmp_path: Path) -> None:
+    """``--resistor-max-ohm``: the pseudo-triangular routing's 590k and 140k resistors become
+    T-networks or re-scaled junctions of parts up to 100k."""
+    default = build(builtin("pseudo-triangular")).circuit.parts_of(PartKind.RESISTOR)
+    assert max(p.ohm for p in default) > 1e5
+    argv = ["build", "pseudo-triangular", "-o", str(tmp_path / "out"), "--grade", "TL074C"]
+    assert main([*argv, "--resistor-max-ohm", "100000"]) == 0
+    _assert_every_resistor_ordered(tmp_path / "out")
+    assert max(_bom_ohms(tmp_path / "out")) <= 1e5
 
 
 def test_finger_arms_are_measured_moment_arms() -> None:

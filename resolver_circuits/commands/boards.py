@@ -58,6 +58,12 @@ def add_board_arguments(p: Any, draws_default: int) -> None:
     p.add_argument("--grade", help="force an op-amp grade (TL074C, TL074BC, OPA4277UA, ...)")
     p.add_argument("--resistors", help="force a resistor family (thin-0.1-25, thin-0.05-10, ...)")
     p.add_argument(
+        "--resistor-max-ohm",
+        metavar="OHM",
+        help="no resistor above this (default: the spec's circuit.resistor_max_ohm, else "
+        f"{CircuitOptions().resistor_max_ohm:g}; at most the family's largest value)",
+    )
+    p.add_argument(
         "--temperature", default="0,70", metavar="MIN,MAX", help="ambient range, C (e.g. -40,85)"
     )
     p.add_argument("--distribution", choices=[d.value for d in Distribution], default="uniform")
@@ -160,6 +166,8 @@ def board_options(args: argparse.Namespace, base: CircuitOptions) -> CircuitOpti
     )
     if args.opamp:
         options = replace(options, opamp=args.opamp, opamp_grade="")
+    if args.resistor_max_ohm is not None:
+        options = replace(options, resistor_max_ohm=_resistor_max_ohm(args.resistor_max_ohm, base))
     if args.resistors:
         family_r = named_resistor_family(args.resistors, base.resistor_tolerance_pct)
         options = replace(
@@ -178,3 +186,14 @@ def board_options(args: argparse.Namespace, base: CircuitOptions) -> CircuitOpti
             )
         options = replace(options, opamp=family.key, opamp_grade=grade.name)
     return options
+
+
+def _resistor_max_ohm(text: str, base: CircuitOptions) -> float:
+    """``--resistor-max-ohm``: above the junctions' target resistor, at most 10 MOhm."""
+    value = number(text, "--resistor-max-ohm", 1.0, high=10e6)
+    if value <= base.resistor_target_ohm:
+        raise InputError(
+            f"--resistor-max-ohm is {text!r}; expected more than the target resistor "
+            f"circuit.resistor_target_ohm ({base.resistor_target_ohm:g} Ohm), at most 10e6"
+        )
+    return value

@@ -38,7 +38,7 @@ from resolver_circuits.circuit.realisation.values import (
 from resolver_circuits.core.structure import Structure
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.orderable import Ordering
-from resolver_circuits.parts.passives import ResistorFamily
+from resolver_circuits.parts.passives import RESISTORS, ResistorFamily
 
 #: No resistor below this (op-amp output drive and input loading).
 MIN_OHM = 1e3
@@ -246,12 +246,27 @@ def out_of_range(values: JunctionValues, ordered: Ordering) -> tuple[OutOfRange,
 
 
 def _hint(options: CircuitOptions) -> str:
+    """What the user can change: the largest resistor (where the family makes larger ones),
+    the family (naming the catalogue's wider ones), the torque box, the tree."""
     family = options.resistors
-    return (
-        f"raise circuit.resistor_max_ohm (the {family.key} family makes up to "
-        f"{format_ohm(family.max_ohm)}), choose a family with a wider range (--resistors), "
-        "change the torque box (max_torque) or force another tree (--tree)"
+    changes = []
+    if options.resistor_max_ohm < family.max_ohm * (1 - 1e-9):
+        changes.append(
+            f"raise --resistor-max-ohm (circuit.resistor_max_ohm, now "
+            f"{format_ohm(options.resistor_max_ohm)}; {family.key} makes up to "
+            f"{format_ohm(family.max_ohm)})"
+        )
+    wider = [
+        f"{f.key} {format_ohm(f.min_ohm)}..{format_ohm(f.max_ohm)}"
+        for f in RESISTORS.values()
+        if f.min_ohm < family.min_ohm or f.max_ohm > family.max_ohm
+    ]
+    changes.append(
+        "choose a family with a wider range (--resistors"
+        + (f": {', '.join(wider)} Ohm)" if wider else ")")
     )
+    changes.append("change the torque box (max_torque) or force another tree (--tree)")
+    return ", ".join(changes)
 
 
 def _unorderable_message(junction: Junction, part: OutOfRange, options: CircuitOptions) -> str:
