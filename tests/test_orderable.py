@@ -159,12 +159,55 @@ def test_larger_seeded_structures_build_into_orderable_parts(
     _assert_every_resistor_ordered(out)
 
 
+def _narrow_precise_families(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every family of 0.1% or better makes nothing below 5 kOhm."""
+    for family in list(RESISTORS.values()):
+        if family.tolerance_pct <= 0.1:
+            monkeypatch.setitem(RESISTORS, family.key, replace(family, min_ohm=5e3))
+
+
+def test_a_part_no_split_can_order_is_ordered_from_another_family_as_precise(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """thin-0.1-25 narrowed to 5 kOhm and up cannot make a junction's 1 kOhm resistors at any
+    split; thin-0.1-10 (0.1%, 10 ppm/K: as precise) makes them, so those parts are ordered
+    from it: circuit.json says so, the BOM orders them by its part numbers."""
+    narrow = replace(THIN_25, min_ohm=5e3)
+    monkeypatch.setitem(RESISTORS, THIN_25.key, narrow)
+    text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
+    status, out = _build(tmp_path, text, "--resistors", THIN_25.key)
+    assert status == 0
+    document = _assert_every_resistor_ordered(out)
+    techniques = document["techniques"]
+    assert isinstance(techniques, list)
+    details = [u["detail"] for u in techniques if u["technique"] == "orderable"]
+    assert any("ordered from thin-0.1-10 (Yageo RT0603BRB07, 0.1%, 10 ppm/K)" in d for d in details)
+    parts = document["parts"]
+    assert isinstance(parts, dict)
+    elsewhere = {e["resistor"] for e in parts["ordered_elsewhere"]}
+    assert all(e["instead_of"] == THIN_25.key for e in parts["ordered_elsewhere"])
+    with (out / "bom.csv").open(encoding="utf-8") as handle:
+        rows = [r for r in csv.DictReader(handle) if r["Designators"].startswith("R")]
+    other = [r for r in rows if r["MPN"].startswith("RT0603BRB07")]
+    assert other and all(r["Tolerance"] == "0.1%" for r in other)
+    assert {d.strip() for r in other for d in r["Designators"].split(",")} == elsewhere
+    scale = {"k": 1e3, "M": 1e6}
+    for r in rows:
+        value = r["Value"]
+        ohm = float(value[:-1]) * scale[value[-1]] if value[-1] in scale else float(value)
+        if r["MPN"].startswith(THIN_25.prefix):
+            assert narrow.makes(ohm), r
+        elif r in other:
+            assert not narrow.makes(ohm), r  # only what the ordered family cannot make moved
+
+
 def test_no_orderable_split_is_one_line_naming_the_stage(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A family that makes nothing below 5 kOhm cannot hold a junction's 1 kOhm resistors:
-    the build stops with one line naming the stage and what to change, and writes nothing."""
-    monkeypatch.setitem(RESISTORS, THIN_25.key, replace(THIN_25, min_ohm=5e3))
+    """When no family of 0.1% or better makes anything below 5 kOhm, no split and no other
+    family holds a junction's 1 kOhm resistors: the build stops with one line naming the stage
+    and what to change, and writes nothing."""
+    _narrow_precise_families(monkeypatch)
     text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
     status, out = _build(tmp_path, text)
     message = capsys.readouterr().err.strip()
@@ -180,7 +223,7 @@ def test_no_orderable_split_is_one_line_naming_the_stage(
 def test_the_hint_offers_the_largest_resistor_only_where_the_family_makes_larger(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.setitem(RESISTORS, THIN_25.key, replace(THIN_25, min_ohm=5e3))
+    _narrow_precise_families(monkeypatch)
     text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
     status, _ = _build(tmp_path, text, "--resistor-max-ohm", "500000")
     message = capsys.readouterr().err.strip()

@@ -10,6 +10,7 @@ from typing import Any
 from resolver_circuits.circuit.budget import NOMINAL_SHARE, drop_limit_pct_fs, nominal_budget_pct_fs
 from resolver_circuits.circuit.compile import TOLERANCE_DRAWS, Build
 from resolver_circuits.circuit.model import Circuit, is_t_network
+from resolver_circuits.circuit.ordering import ordered_elsewhere
 from resolver_circuits.circuit.passes.compensation import loop_designs
 from resolver_circuits.circuit.realisation.techniques import min_tension_bound_n
 from resolver_circuits.jsontext import json_text
@@ -96,6 +97,7 @@ def _circuit_document(result: Build) -> dict[str, Any]:
             "package": o.package.value,
             "resistor_series": o.resistor_series.value,
             "resistor_tolerance_pct": o.resistor_tolerance_pct,
+            **_elsewhere_document(c),
         },
         "nominal_error": {
             "max_pct_fs": _round(result.nominal.max_pct_fs),
@@ -111,6 +113,20 @@ def _circuit_document(result: Build) -> dict[str, Any]:
         "stages": stages,
         "loads": _loads_document(result),
         "stability": _stability_document(c),
+    }
+
+
+def _elsewhere_document(circuit: Circuit) -> dict[str, Any]:
+    """``parts`` -> ``ordered_elsewhere`` (only when a resistor is): the resistors ordered
+    from another family than their rule's, which does not make their value."""
+    elsewhere = ordered_elsewhere(circuit)
+    if not elsewhere:
+        return {}
+    return {
+        "ordered_elsewhere": [
+            {"resistor": designator, "instead_of": rule, "family": family}
+            for designator, rule, family in elsewhere
+        ]
     }
 
 

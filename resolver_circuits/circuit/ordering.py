@@ -30,8 +30,25 @@ def resistor_tolerances(circuit: Circuit) -> dict[str, float]:
     return needed
 
 
-def resistor_part_family(circuit: Circuit, tolerance_pct: float) -> ResistorFamily:
-    """The family a resistor of that tolerance is ordered from: the circuit's chosen family
-    (``CircuitOptions.resistor_family``, the one its Monte Carlo drew) when it is that precise,
-    else the loosest family that holds the tolerance (a series trim)."""
-    return circuit_ordering(circuit).family(tolerance_pct)
+def resistor_part_family(
+    circuit: Circuit, tolerance_pct: float, ohm: float | None = None
+) -> ResistorFamily:
+    """The family a resistor of that tolerance (and value) is ordered from: the circuit's
+    chosen family (``CircuitOptions.resistor_family``) when it is that precise, else the
+    loosest family that holds the tolerance (a series trim); with ``ohm``, another family as
+    precise where that one does not make the value (``parts.orderable.substitute``)."""
+    return circuit_ordering(circuit).family(tolerance_pct, ohm)
+
+
+def ordered_elsewhere(circuit: Circuit) -> tuple[tuple[str, str, str], ...]:
+    """(designator, the family its rule names, the family it is ordered from) of each resistor
+    whose rule's family does not make its value (``parts.orderable.substitute``): what
+    ``circuit.json`` -> ``parts`` -> ``ordered_elsewhere`` lists, as the BOM orders it."""
+    ordering = circuit_ordering(circuit)
+    found = []
+    for designator, tolerance_pct in resistor_tolerances(circuit).items():
+        rule = ordering.family(tolerance_pct)
+        actual = ordering.family(tolerance_pct, circuit.part(designator).ohm)
+        if actual.key != rule.key:
+            found.append((designator, rule.key, actual.key))
+    return tuple(found)

@@ -120,7 +120,7 @@ def _physical(board: Board, part: Part, tolerances: dict[str, float]) -> Physica
     if kind is PartKind.OPAMP:
         return _opamp(board, part)
     if kind is PartKind.RESISTOR:
-        family = resistor_part_family(board.circuit, tolerances[part.designator])
+        family = resistor_part_family(board.circuit, tolerances[part.designator], part.ohm)
         return Physical(
             part.designator,
             kind,

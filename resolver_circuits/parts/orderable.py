@@ -7,6 +7,9 @@ circuit's tolerance ``t`` and its family (``CircuitOptions.resistors``); a serie
 share ``s`` of its group may be as loose as ``TRIM_BUDGET * t / s`` (it adds at most a tenth
 of ``t`` to the group's worst case) and is ordered from the loosest family that holds that
 (``parts.passives.resistor_family``), so a trim that is 1% of a 0.1% pair is a 1% part.
+Where that family does not make a part's value, the part is ordered from another family at
+least as precise (tolerance and temperature coefficient) that does, the cheapest such
+(``substitute``); the values pass allows that only when no split within the family works.
 """
 
 from __future__ import annotations
@@ -42,12 +45,16 @@ class Ordering:
         t = self.tolerance_pct
         return max(t, min(_LOOSEST_PCT, TRIM_BUDGET * t / share))
 
-    def family(self, tolerance_pct: float) -> ResistorFamily:
+    def family(self, tolerance_pct: float, ohm: float | None = None) -> ResistorFamily:
         """The family a resistor of that tolerance is ordered from: the circuit's own when it
-        is that precise, else the loosest family that holds the tolerance (a series trim)."""
-        if tolerance_pct <= self.tolerance_pct * (1 + _RELATIVE):
-            return self.main
-        return resistor_family(tolerance_pct)
+        is that precise, else the loosest family that holds the tolerance (a series trim).
+        With ``ohm``: where that family does not make the value, ``substitute`` (if any)."""
+        rule = self.main
+        if tolerance_pct > self.tolerance_pct * (1 + _RELATIVE):
+            rule = resistor_family(tolerance_pct)
+        if ohm is None or rule.makes(ohm):
+            return rule
+        return substitute(rule, ohm) or rule
 
     def group_tolerances_pct(self, ohms: Sequence[float], t_network: bool) -> tuple[float, ...]:
         """The tolerance of each part of one logical resistor (a series group, or a T-network
@@ -64,6 +71,14 @@ class Ordering:
     def group_families(self, ohms: Sequence[float], t_network: bool) -> tuple[ResistorFamily, ...]:
         """The family each part of one logical resistor is ordered from."""
         return tuple(self.family(t) for t in self.group_tolerances_pct(ohms, t_network))
+
+    def ordered_families(
+        self, ohms: Sequence[float], t_network: bool
+    ) -> tuple[ResistorFamily, ...]:
+        """The family each part of one logical resistor is ordered from, by its value too
+        (``family`` with ``ohm``: another family where the rule's does not make it)."""
+        tolerances = self.group_tolerances_pct(ohms, t_network)
+        return tuple(self.family(t, ohm) for t, ohm in zip(tolerances, ohms, strict=True))
 
     def trims_in_range(self, trim_ohm: np.ndarray, total_ohm: np.ndarray) -> np.ndarray:
         """Whether each series trim (of a group summing to ``total_ohm``) is within the range
@@ -86,3 +101,16 @@ class Ordering:
     def of_t_network(self) -> Ordering:
         """This ordering for the parts of a T-network: no part is a mere trim."""
         return replace(self, t_network=True)
+
+
+def substitute(rule: ResistorFamily, ohm: float) -> ResistorFamily | None:
+    """The cheapest catalogue family at least as precise as ``rule`` (tolerance and temperature
+    coefficient) that makes ``ohm``; None if there is none."""
+    fitting = [
+        f
+        for f in RESISTORS.values()
+        if f.tolerance_pct <= rule.tolerance_pct * (1 + _RELATIVE)
+        and f.tcr_ppm_per_k <= rule.tcr_ppm_per_k * (1 + _RELATIVE)
+        and f.makes(ohm)
+    ]
+    return min(fitting, key=lambda f: (f.price_usd, f.key), default=None)

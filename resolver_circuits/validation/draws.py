@@ -148,7 +148,7 @@ def resistor_limits(circuit: Circuit) -> dict[str, tuple[float, float]]:
     the circuit's family, or a looser one for a series trim (``hardware.physical``)."""
     limits = {}
     for designator, tol_pct in resistor_tolerances(circuit).items():
-        family = resistor_part_family(circuit, tol_pct)
+        family = resistor_part_family(circuit, tol_pct, circuit.part(designator).ohm)
         limits[designator] = (family.tolerance_pct / 100.0, family.tcr_ppm_per_k * 1e-6)
     return limits
 

@@ -74,12 +74,40 @@ def _net_load(circuit: Circuit, net: str, external_ohm: float) -> tuple[float, t
     return (1.0 / conductance if conductance > 0 else math.inf), tuple(loaders)
 
 
-def _load_of(circuit: Circuit, stage: Stage, external_ohm: float) -> OutputLoad:
+def _net_loads(
+    circuit: Circuit, nets: set[str], external_ohm: float
+) -> dict[str, tuple[float, tuple[str, ...]]]:
+    """``_net_load`` of each of ``nets`` in one pass over the stages (the same sums, in the
+    same order)."""
+    forces = {p.name for p in circuit.interface.force_pins}
+    conductance = {n: 1.0 / external_ohm if n in forces else 0.0 for n in nets}
+    loaders: dict[str, list[str]] = {n: [] for n in nets}
+    for stage in circuit.stages:
+        groups: dict[str, list[tuple[str, ...]]] = {}
+        for source, group in zip(stage.sources, stage.inputs, strict=True):
+            if source in conductance:
+                groups.setdefault(source, []).append(group)
+        for group, out in zip(stage.feedback, stage.signal_outputs, strict=False):
+            if out in conductance:
+                groups.setdefault(out, []).append(group)
+        for net, found in groups.items():
+            loaders[net].append(stage.name)
+            conductance[net] += sum(1.0 / circuit.load_ohm(g) for g in found)
+    return {
+        n: ((1.0 / g if g > 0 else math.inf), tuple(loaders[n])) for n, g in conductance.items()
+    }
+
+
+def _load_of(
+    circuit: Circuit,
+    stage: Stage,
+    net_loads: dict[str, tuple[float, tuple[str, ...]]],
+) -> OutputLoad:
     family = circuit.family
     swings = stage.swing_v[1:] if stage.role is Role.NODE else stage.swing_v
     duties = []
     for net, swing in zip(stage.signal_outputs, swings, strict=True):
-        load, loaders = _net_load(circuit, net, external_ohm)
+        load, loaders = net_loads[net]
         duties.append((swing / load, load, net, loaders))
     current, load, net, loaders = max(duties)
     headroom = family.guaranteed_headroom_v(load)
@@ -103,7 +131,9 @@ def output_loads(circuit: Circuit, external_ohm: float = math.inf) -> tuple[Outp
         circuit: the circuit.
         external_ohm: the load on each tendon output pin (``f_<tendon>``) besides the circuit.
     """
-    return tuple(_load_of(circuit, stage, external_ohm) for stage in circuit.stages)
+    nets = {net for stage in circuit.stages for net in stage.signal_outputs}
+    net_loads = _net_loads(circuit, nets, external_ohm)
+    return tuple(_load_of(circuit, stage, net_loads) for stage in circuit.stages)
 
 
 def scale_junctions(circuit: Circuit, stages: set[str], factor: float) -> Circuit:

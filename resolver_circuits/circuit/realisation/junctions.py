@@ -14,7 +14,10 @@ Every part must be orderable: within the range of the family it is ordered from
 T-network from the circuit's own), and no resistor above the circuit's family's maximum. When
 the first realisation puts a part outside its range, the junction is realised again with only
 orderable splits (pairs, triples, T shunts) at each candidate scale, so it may be re-scaled
-too; ``JunctionValues.ranged`` records that for ``circuit.json``.
+too. Where even that leaves a part outside its family's range, the first realisation is kept
+and each of its parts outside the range is ordered from another catalogue family at least as
+precise that makes it (``parts.orderable.substitute``), if every one has such a family.
+``JunctionValues.ranged`` and ``JunctionValues.substituted`` record that for ``circuit.json``.
 """
 
 from __future__ import annotations
@@ -54,11 +57,13 @@ class OutOfRange:
         source: the input the part belongs to (None: a feedback resistor).
         ohm: its value.
         family: the family it would be ordered from.
+        family_tolerance_pct: the tolerance the part needs (its rule's: ``parts.orderable``).
     """
 
     source: Source | None
     ohm: float
     family: ResistorFamily
+    family_tolerance_pct: float = 0.0
 
     def where(self, structure: Structure) -> str:
         """``input tau_q1`` or ``feedback``."""
@@ -82,12 +87,16 @@ class JunctionValues:
         ranged: the parts the first realisation put outside their ranges (then realised
             again within them); empty when it did not.
         rescaled: the second realisation's common scale over the first's (1: only re-split).
+        substituted: where no split within the rule's families is orderable, the first
+            realisation is kept and its parts outside their rule's family are listed here,
+            each with the family it is ordered from instead (``parts.orderable.substitute``).
     """
 
     inputs: tuple[tuple[Source, Realised | TNetwork], ...]
     feedback: tuple[Realised, ...]
     ranged: tuple[OutOfRange, ...] = ()
     rescaled: float = 1.0
+    substituted: tuple[tuple[OutOfRange, ResistorFamily], ...] = ()
 
     @property
     def t_networks(self) -> tuple[tuple[Source, TNetwork], ...]:
@@ -98,7 +107,14 @@ class JunctionValues:
         how = "re-split within the ordered ranges"
         if abs(self.rescaled - 1.0) > 1e-12:
             how = f"junction re-scaled x{self.rescaled:.4g} and " + how
-        return tuple(f"{r.text(structure)}; {how}" for r in self.ranged)
+        moved = tuple(f"{r.text(structure)}; {how}" for r in self.ranged)
+        return moved + tuple(
+            f"{r.text(structure)}, and no split or scale within it is orderable; kept, to be "
+            f"ordered from {f.key} ({f.manufacturer} {f.prefix}, {f.tolerance_pct:g}%, "
+            f"{f.tcr_ppm_per_k:g} ppm/K), which makes it (the parts so ordered: parts -> "
+            "ordered_elsewhere)"
+            for r, f in self.substituted
+        )
 
     def output_gains(self) -> tuple[float, ...]:
         """Relative error of each driven signal's realised scale: a rectifier branch's is its
@@ -180,9 +196,12 @@ def junction_values(
         return first
     second, rho_ranged = _realise(junction, inputs, feedback, options, ordered)
     still = out_of_range(second, ordered)
-    if still:
+    if not still:
+        return replace(second, ranged=outside, rescaled=rho_ranged / rho)
+    if out_of_range(first, ordered, substitutes=True):  # no other family makes them either
         raise CircuitError(_unorderable_message(junction, still[0], options))
-    return replace(second, ranged=outside, rescaled=rho_ranged / rho)
+    substituted = tuple((r, ordered.family(r.family_tolerance_pct, r.ohm)) for r in outside)
+    return replace(first, substituted=substituted)
 
 
 def _realise(
@@ -227,8 +246,12 @@ def _realise(
     return JunctionValues(realised_inputs, realised_feedback), rho
 
 
-def out_of_range(values: JunctionValues, ordered: Ordering) -> tuple[OutOfRange, ...]:
-    """Every part of the junction outside the range of the family it is ordered from."""
+def out_of_range(
+    values: JunctionValues, ordered: Ordering, substitutes: bool = False
+) -> tuple[OutOfRange, ...]:
+    """Every part of the junction outside the range of the family its rule orders it from
+    (with ``substitutes``: outside every family it may be ordered from, ``Ordering.family``
+    with its value)."""
     groups: list[tuple[Source | None, tuple[float, ...], bool]] = [
         (None, r.parts_ohm, False) for r in values.feedback
     ]
@@ -237,10 +260,13 @@ def out_of_range(values: JunctionValues, ordered: Ordering) -> tuple[OutOfRange,
             groups.append((source, (*r.series_ohm, *r.shunt.parts_ohm), True))
         else:
             groups.append((source, r.parts_ohm, False))
+    families = ordered.ordered_families if substitutes else ordered.group_families
     return tuple(
-        OutOfRange(source, ohm, family)
+        OutOfRange(source, ohm, family, tolerance)
         for source, ohms, t_net in groups
-        for ohm, family in zip(ohms, ordered.group_families(ohms, t_net), strict=True)
+        for ohm, family, tolerance in zip(
+            ohms, families(ohms, t_net), ordered.group_tolerances_pct(ohms, t_net), strict=True
+        )
         if not family.makes(ohm)
     )
 

@@ -102,9 +102,11 @@ def node(keyword: str, *items: Node | float | int) -> list[Node]:
     """``(keyword items...)``; ints become atoms, floats lengths in mm."""
     out: list[Node] = [Atom(keyword)]
     for item in items:
-        if isinstance(item, bool):
+        if isinstance(item, Atom | str | list):  # the common case first
+            out.append(item)
+        elif isinstance(item, bool):
             raise TypeError("use Atom('yes') or Atom('no') for KiCad booleans")
-        if isinstance(item, int):
+        elif isinstance(item, int):
             out.append(Atom(str(item)))
         elif isinstance(item, float):
             out.append(mm(item))
@@ -131,7 +133,11 @@ def _flat_once(n: Node, memo: dict[int, str]) -> str:
         return _flat(n)
     text = memo.get(id(n))
     if text is None:
-        text = "(" + " ".join([_flat_once(x, memo) for x in n]) + ")"
+        words = [
+            x.text if type(x) is Atom else _quote(x) if type(x) is str else _flat_once(x, memo)
+            for x in n
+        ]  # leaves inline: most items are atoms and strings
+        text = "(" + " ".join(words) + ")"
         memo[id(n)] = text
     return text
 
