@@ -14,7 +14,8 @@ the command succeeds and ``bom.csv`` orders every resistor of ``circuit.json`` b
 number. The table gives the build success rate, op-amps against 2n + 1 (the inverters are the
 difference: needed, as no plan works without them, or for accuracy, as they relieve
 cancellation; ``circuit.json`` -> ``inverter_reasons``), resistors, how often each technique
-was used (``orderable``: a value first realised outside its family's range, realised again),
+was used (``orderable``: a value first realised outside its family's range, realised again,
+or ordered from another family as precise),
 the nominal design error and the build time (median and worst; ``--jobs`` joblib (loky)
 worker processes, each importing the package once).
 

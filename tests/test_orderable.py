@@ -21,7 +21,7 @@ from resolver_circuits.circuit.passes.loads import OutputLoad
 from resolver_circuits.circuit.realisation.values import realise, t_network
 from resolver_circuits.cli import main
 from resolver_circuits.core.samples import measured_arm_matrix, seeded_structure
-from resolver_circuits.parts.orderable import Ordering
+from resolver_circuits.parts.orderable import Ordering, substitute
 from resolver_circuits.parts.passives import RESISTORS, THIN_25
 from resolver_circuits.spec import builtin
 from tests.conftest import sample_spec
@@ -157,6 +157,23 @@ def test_larger_seeded_structures_build_into_orderable_parts(
     status, out = _build(tmp_path, _spec_text(kind, 3, n), "--resistors", family)
     assert status == 0
     _assert_every_resistor_ordered(out)
+
+
+def test_a_substitute_is_as_precise_and_makes_the_value(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``parts.orderable.substitute``: never looser in tolerance or temperature coefficient;
+    with today's catalogue no 0.1% or 0.05% family is wider than another as precise."""
+    for rule in RESISTORS.values():
+        for ohm in (0.5, 2.0, 5.0, 1e3, 2e6, 2e7):
+            found = substitute(rule, ohm)
+            if found is not None:
+                assert found.makes(ohm)
+                assert found.tolerance_pct <= rule.tolerance_pct
+                assert found.tcr_ppm_per_k <= rule.tcr_ppm_per_k
+            if rule.tolerance_pct <= 0.1 and not rule.makes(ohm):
+                assert found is None
+    narrow = replace(THIN_25, min_ohm=5e3)
+    monkeypatch.setitem(RESISTORS, THIN_25.key, narrow)
+    assert substitute(narrow, 1e3) == RESISTORS["thin-0.1-10"]  # the cheapest as precise
 
 
 def _narrow_precise_families(monkeypatch: pytest.MonkeyPatch) -> None:
