@@ -25,9 +25,10 @@ a second table gives per n the largest DC error of each model and whether any ou
 
 Run: ``.venv/bin/python benchmarks/bench_build.py`` (``--quick``: 10 structures per n up to
 n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``; ``--families thick-1,thin-0.05-5``
-or ``all``; ``--spice 10 --points 2000``). ``--baseline PATH`` builds the same structures
-(this checkout's generators) with the package of another checkout, for example the parent
-commit (``git worktree add ../base <commit>``): its failures are printed per kind.
+or ``all``; ``--first-seed 100``: other structures; ``--spice 10 --points 2000``).
+``--baseline PATH`` builds the same structures (this checkout's generators) with the package
+of another checkout, for example the parent commit (``git worktree add ../base <commit>``):
+its failures are printed per kind.
 """
 
 from __future__ import annotations
@@ -242,7 +243,7 @@ def families(text: str) -> list[str]:
 
 
 def _family_table(
-    family: str, pool: joblib.Parallel, ns: range, count: int, kinds: tuple[str, ...]
+    family: str, pool: joblib.Parallel, ns: range, seeds: range, kinds: tuple[str, ...]
 ) -> list[Row]:
     from resolver_circuits.parts.passives import RESISTORS
 
@@ -259,7 +260,7 @@ def _family_table(
     print("|---|---|---|---|---|---|---|---|")
     failures: list[Row] = []
     for n in ns:
-        jobs = [(kinds[seed % len(kinds)], seed, n, family) for seed in range(count)]
+        jobs = [(kinds[seed % len(kinds)], seed, n, family) for seed in seeds]
         rows = list(pool(joblib.delayed(build_one)(job) for job in jobs))
         failures += [r for r in rows if r.reason]
         print(_line(n, rows, kinds), flush=True)
@@ -270,6 +271,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 structures per n, n <= 8")
     parser.add_argument("--count", type=int, default=100, help="structures per n")
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds first-seed.. (0)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--n", default="2-12", help="range of n, e.g. 2-12")
     parser.add_argument("--families", default="cheapest,tightest", help="resistor families")
@@ -287,7 +289,8 @@ def main() -> None:
     failures: list[tuple[str, Row]] = []
     with joblib.Parallel(n_jobs=args.jobs, backend="loky") as pool:
         for family in families(args.families):
-            rows = _family_table(family, pool, range(low, high + 1), count, kinds)
+            seeds = range(args.first_seed, args.first_seed + count)
+            rows = _family_table(family, pool, range(low, high + 1), seeds, kinds)
             failures += [(family, r) for r in rows]
     for family, row in failures:
         print(f"failed: {family} {row.kind} n={row.n} seed={row.seed}: {row.reason}")
