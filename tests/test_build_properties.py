@@ -4,7 +4,8 @@ resistor families, and any controllable structure either builds so or fails with
 
 Hypothesis draws few examples (derandomized: the same ones on every run), each the very
 command users run with a forced grade (no ngspice part choice); ``benchmarks/bench_build.py``
-runs 1,100 structures per family. The examples drawn build (every one of them, checked when
+runs 1,100 structures per family. Three whole builds per test: 1.4 s and 0.6 s on an idle
+machine, so not marked slow. The examples drawn build (every one of them, checked when
 the tests were written), so the one-line branch is not what the second test passes on.
 """
 
@@ -18,7 +19,6 @@ from contextlib import redirect_stderr, redirect_stdout
 from fractions import Fraction
 from pathlib import Path
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -76,7 +76,6 @@ def _build(spec_text: str, family: str) -> tuple[int, str, dict[str, object] | N
         return status, err.getvalue(), document, ordered
 
 
-@pytest.mark.slow  # three whole builds: about 2 s on an idle core
 @BUILDS
 @given(
     st.sampled_from(SAMPLE_KINDS),
@@ -95,7 +94,6 @@ def test_seeded_structures_build_into_orderable_parts(
     assert isinstance(counts, dict) and ordered == counts["resistors"] > 0
 
 
-@pytest.mark.slow  # three whole builds: about 2 s on an idle core
 @BUILDS
 @given(
     controllable_structures(max_joints=3),
