@@ -14,8 +14,10 @@ the command succeeds and ``bom.csv`` orders every resistor of ``circuit.json`` b
 number. The table gives the build success rate, op-amps against 2n + 1 (the inverters are the
 difference: needed, as no plan works without them, or for accuracy, as they relieve
 cancellation; ``circuit.json`` -> ``inverter_reasons``), resistors, how often each technique
-was used (``orderable``: a value first realised outside its family's range, realised again),
-the nominal design error and the build time (median and worst, one process per core).
+was used (``orderable``: a value first realised outside its family's range, realised again,
+or ordered from another family as precise),
+the nominal design error and the build time (median and worst; ``--jobs`` joblib (loky)
+worker processes, each importing the package once).
 
 With ``--spice K`` the first K structures of every n are then validated in ngspice at
 ``--points`` DC points, with the ideal and with the TL07x-class model (typical parameters):
@@ -23,9 +25,10 @@ a second table gives per n the largest DC error of each model and whether any ou
 
 Run: ``.venv/bin/python benchmarks/bench_build.py`` (``--quick``: 10 structures per n up to
 n = 8; ``--jobs`` worker processes, default 2; ``--n 2-12``; ``--families thick-1,thin-0.05-5``
-or ``all``; ``--spice 10 --points 2000``). ``--baseline PATH`` builds the same structures
-(this checkout's generators) with the package of another checkout, for example the parent
-commit (``git worktree add ../base <commit>``): its failures are printed per kind.
+or ``all``; ``--first-seed 100``: other structures; ``--spice 10 --points 2000``).
+``--baseline PATH`` builds the same structures (this checkout's generators) with the package
+of another checkout, for example the parent commit (``git worktree add ../base <commit>``):
+its failures are printed per kind.
 """
 
 from __future__ import annotations
@@ -36,17 +39,19 @@ import csv
 import importlib.util
 import io
 import json
+import os
 import statistics
 import sys
 import tempfile
 import time
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from types import ModuleType
 from typing import Any
+
+import joblib
 
 TECHNIQUES = ("t-network", "scaled", "replanned", "dropped", "orderable")
 GRADE = "TL074C"
@@ -189,9 +194,11 @@ def spice_row(n: int, jobs: list[tuple[str, int, int]], points: int) -> str:
 
 
 def _use_checkout(root: str) -> None:
-    """Import ``resolver_circuits`` from ``root`` rather than the editable install."""
+    """Import ``resolver_circuits`` from ``root`` rather than the editable install (here and,
+    through ``PYTHONPATH``, in the worker processes)."""
     sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]
     sys.path.insert(0, root)
+    os.environ["PYTHONPATH"] = os.pathsep.join([root, os.environ.get("PYTHONPATH", "")])
 
 
 def _line(n: int, rows: list[Row], kinds: tuple[str, ...]) -> str:
@@ -236,7 +243,7 @@ def families(text: str) -> list[str]:
 
 
 def _family_table(
-    family: str, pool: ProcessPoolExecutor, ns: range, count: int, kinds: tuple[str, ...]
+    family: str, pool: joblib.Parallel, ns: range, seeds: range, kinds: tuple[str, ...]
 ) -> list[Row]:
     from resolver_circuits.parts.passives import RESISTORS
 
@@ -253,8 +260,8 @@ def _family_table(
     print("|---|---|---|---|---|---|---|---|")
     failures: list[Row] = []
     for n in ns:
-        jobs = [(kinds[seed % len(kinds)], seed, n, family) for seed in range(count)]
-        rows = list(pool.map(build_one, jobs))
+        jobs = [(kinds[seed % len(kinds)], seed, n, family) for seed in seeds]
+        rows = list(pool(joblib.delayed(build_one)(job) for job in jobs))
         failures += [r for r in rows if r.reason]
         print(_line(n, rows, kinds), flush=True)
     return failures
@@ -264,6 +271,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 structures per n, n <= 8")
     parser.add_argument("--count", type=int, default=100, help="structures per n")
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds first-seed.. (0)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes")
     parser.add_argument("--n", default="2-12", help="range of n, e.g. 2-12")
     parser.add_argument("--families", default="cheapest,tightest", help="resistor families")
@@ -279,9 +287,10 @@ def main() -> None:
     high = min(high, 8) if args.quick else high
     started = time.perf_counter()
     failures: list[tuple[str, Row]] = []
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+    with joblib.Parallel(n_jobs=args.jobs, backend="loky") as pool:
         for family in families(args.families):
-            rows = _family_table(family, pool, range(low, high + 1), count, kinds)
+            seeds = range(args.first_seed, args.first_seed + count)
+            rows = _family_table(family, pool, range(low, high + 1), seeds, kinds)
             failures += [(family, r) for r in rows]
     for family, row in failures:
         print(f"failed: {family} {row.kind} n={row.n} seed={row.seed}: {row.reason}")

@@ -15,12 +15,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from resolver_circuits.circuit.compile import build
+from resolver_circuits.circuit.model import PartKind
 from resolver_circuits.circuit.passes.loads import OutputLoad
 from resolver_circuits.circuit.realisation.values import realise, t_network
 from resolver_circuits.cli import main
 from resolver_circuits.core.samples import measured_arm_matrix, seeded_structure
-from resolver_circuits.parts.orderable import Ordering
+from resolver_circuits.parts.orderable import Ordering, substitute
 from resolver_circuits.parts.passives import RESISTORS, THIN_25
+from resolver_circuits.spec import builtin
 from tests.conftest import sample_spec
 
 #: The catalogue's cheapest family and its tightest (tolerance, then temperature coefficient).
@@ -156,12 +159,72 @@ def test_larger_seeded_structures_build_into_orderable_parts(
     _assert_every_resistor_ordered(out)
 
 
+def test_a_substitute_is_as_precise_and_makes_the_value(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``parts.orderable.substitute``: never looser in tolerance or temperature coefficient;
+    with today's catalogue no 0.1% or 0.05% family is wider than another as precise."""
+    for rule in RESISTORS.values():
+        for ohm in (0.5, 2.0, 5.0, 1e3, 2e6, 2e7):
+            found = substitute(rule, ohm)
+            if found is not None:
+                assert found.makes(ohm)
+                assert found.tolerance_pct <= rule.tolerance_pct
+                assert found.tcr_ppm_per_k <= rule.tcr_ppm_per_k
+            if rule.tolerance_pct <= 0.1 and not rule.makes(ohm):
+                assert found is None
+    narrow = replace(THIN_25, min_ohm=5e3)
+    monkeypatch.setitem(RESISTORS, THIN_25.key, narrow)
+    assert substitute(narrow, 1e3) == RESISTORS["thin-0.1-10"]  # the cheapest as precise
+
+
+def _narrow_precise_families(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every family of 0.1% or better makes nothing below 5 kOhm."""
+    for family in list(RESISTORS.values()):
+        if family.tolerance_pct <= 0.1:
+            monkeypatch.setitem(RESISTORS, family.key, replace(family, min_ohm=5e3))
+
+
+def test_a_part_no_split_can_order_is_ordered_from_another_family_as_precise(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """thin-0.1-25 narrowed to 5 kOhm and up cannot make a junction's 1 kOhm resistors at any
+    split; thin-0.1-10 (0.1%, 10 ppm/K: as precise) makes them, so those parts are ordered
+    from it: circuit.json says so, the BOM orders them by its part numbers."""
+    narrow = replace(THIN_25, min_ohm=5e3)
+    monkeypatch.setitem(RESISTORS, THIN_25.key, narrow)
+    text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
+    status, out = _build(tmp_path, text, "--resistors", THIN_25.key)
+    assert status == 0
+    document = _assert_every_resistor_ordered(out)
+    techniques = document["techniques"]
+    assert isinstance(techniques, list)
+    details = [u["detail"] for u in techniques if u["technique"] == "orderable"]
+    assert any("ordered from thin-0.1-10 (Yageo RT0603BRB07, 0.1%, 10 ppm/K)" in d for d in details)
+    parts = document["parts"]
+    assert isinstance(parts, dict)
+    elsewhere = {e["resistor"] for e in parts["ordered_elsewhere"]}
+    assert all(e["instead_of"] == THIN_25.key for e in parts["ordered_elsewhere"])
+    with (out / "bom.csv").open(encoding="utf-8") as handle:
+        rows = [r for r in csv.DictReader(handle) if r["Designators"].startswith("R")]
+    other = [r for r in rows if r["MPN"].startswith("RT0603BRB07")]
+    assert other and all(r["Tolerance"] == "0.1%" for r in other)
+    assert {d.strip() for r in other for d in r["Designators"].split(",")} == elsewhere
+    scale = {"k": 1e3, "M": 1e6}
+    for r in rows:
+        value = r["Value"]
+        ohm = float(value[:-1]) * scale[value[-1]] if value[-1] in scale else float(value)
+        if r["MPN"].startswith(THIN_25.prefix):
+            assert narrow.makes(ohm), r
+        elif r in other:
+            assert not narrow.makes(ohm), r  # only what the ordered family cannot make moved
+
+
 def test_no_orderable_split_is_one_line_naming_the_stage(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A family that makes nothing below 5 kOhm cannot hold a junction's 1 kOhm resistors:
-    the build stops with one line naming the stage and what to change, and writes nothing."""
-    monkeypatch.setitem(RESISTORS, THIN_25.key, replace(THIN_25, min_ohm=5e3))
+    """When no family of 0.1% or better makes anything below 5 kOhm, no split and no other
+    family holds a junction's 1 kOhm resistors: the build stops with one line naming the stage
+    and what to change, and writes nothing."""
+    _narrow_precise_families(monkeypatch)
     text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
     status, out = _build(tmp_path, text)
     message = capsys.readouterr().err.strip()
@@ -169,7 +232,39 @@ def test_no_orderable_split_is_one_line_naming_the_stage(
     assert len(message.splitlines()) == 1
     assert message.startswith("resolver-circuits: error: stage ")
     assert "outside the thin-0.1-25 range 5.00k..1.00M Ohm" in message
-    assert "--resistors" in message and "circuit.resistor_max_ohm" in message
+    assert "choose a family with a wider range (--resistors: " in message
+    assert "thick-1 1.00..10.0M" in message
+    assert "--resistor-max-ohm" not in message  # the family makes nothing larger
+
+
+def test_the_hint_offers_the_largest_resistor_only_where_the_family_makes_larger(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _narrow_precise_families(monkeypatch)
+    text = _spec_text("routing", 1, 2) + "[circuit]\nresistor_target_ohm = 1000.0\n"
+    status, _ = _build(tmp_path, text, "--resistor-max-ohm", "500000")
+    message = capsys.readouterr().err.strip()
+    assert status == 2 and len(message.splitlines()) == 1
+    assert "raise --resistor-max-ohm (circuit.resistor_max_ohm, now 500k;" in message
+
+
+def _bom_ohms(out: Path) -> list[float]:
+    """Every resistor value the BOM orders (its Value column: ``10.0``, ``3.74k``, ``1.00M``)."""
+    scale = {"k": 1e3, "M": 1e6}
+    with (out / "bom.csv").open(encoding="utf-8") as handle:
+        values = [r["Value"] for r in csv.DictReader(handle) if r["Designators"].startswith("R")]
+    return [float(v[:-1]) * scale[v[-1]] if v[-1] in scale else float(v) for v in values]
+
+
+def test_resistor_max_ohm_caps_every_ordered_part(tmp_path: Path) -> None:
+    """``--resistor-max-ohm``: the pseudo-triangular routing's 590k and 140k resistors become
+    T-networks or re-scaled junctions of parts up to 100k."""
+    default = build(builtin("pseudo-triangular")).circuit.parts_of(PartKind.RESISTOR)
+    assert max(p.ohm for p in default) > 1e5
+    argv = ["build", "pseudo-triangular", "-o", str(tmp_path / "out"), "--grade", "TL074C"]
+    assert main([*argv, "--resistor-max-ohm", "100000"]) == 0
+    _assert_every_resistor_ordered(tmp_path / "out")
+    assert max(_bom_ohms(tmp_path / "out")) <= 1e5
 
 
 def test_finger_arms_are_measured_moment_arms() -> None:

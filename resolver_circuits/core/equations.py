@@ -74,7 +74,8 @@ class EquationFinder:
         yield from (subset for subset, r in zip(subsets, ranks, strict=True) if r == size - 1)
 
     def _from_rows(self, subset: tuple[int, ...], outside: list[int]) -> Equation | None:
-        """The combination of exactly these rows that vanishes on ``outside``, if it is unique."""
+        """The combination of exactly these rows that vanishes on ``outside``, if it is unique
+        (the rows' rank on ``outside`` already checked by ``_rank_deficient``)."""
         if not outside:
             return self.orient(self._unit_rows(subset)) if len(subset) == 1 else None
         constraints: Matrix = tuple(
