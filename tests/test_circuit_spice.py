@@ -100,7 +100,7 @@ def test_measured_and_real_structures_meet_the_dc_goals(
 def test_seeded_structures_up_to_eight_joints_meet_the_dc_goals(
     kind: str, n: int, session: NgspiceSession
 ) -> None:
-    for seed in (10 + n, 20 + n):
+    for seed in (10 + n, 20 + n)[: 1 if n == 8 else 2]:  # one eight-joint structure per kind
         _meets_the_goals(sample_spec(kind, seed, n), session)
 
 

@@ -108,7 +108,8 @@ def test_independent_testbench_with_random_offsets_through_max_source_ohm(
     name: str, tmp_path: Path
 ) -> None:
     folder = tmp_path / name
-    assert main(["build", name, "-o", str(folder), "--monte-carlo", "40", "--no-progress"]) == 0
+    argv = ["build", name, "-o", str(folder), "--grade", "OPA4277UA", "--no-progress"]
+    assert main(argv) == 0  # the grade forced: no part choice (its own tests are elsewhere)
     interface = json.loads((folder / "interface.json").read_text())
     netlist = (folder / f"{name}.cir").read_text()
     _, grade = find_grade(_bom_grade(folder))

@@ -27,7 +27,12 @@ SI = {"p": 1e-12, "n": 1e-9, "u": 1e-6, "m": 1e-3, "k": 1e3, "M": 1e6}
 
 
 def _number(text: str) -> float:
+    """``590k``, ``1.5M`` or the RKM code capacitors are marked with (``4p7`` = 4.7 pF)."""
     text = text.strip()
+    for letter, scale in SI.items():
+        whole, _, fraction = text.partition(letter)
+        if _ and fraction and whole.isdigit() and fraction.isdigit():
+            return float(f"{whole}.{fraction}") * scale
     return float(text[:-1]) * SI[text[-1]] if text[-1] in SI else float(text)
 
 
