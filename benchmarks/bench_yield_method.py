@@ -28,7 +28,7 @@ from resolver_circuits.validation.choose import Choice, Study, choose_parts
 from resolver_circuits.validation.draws import Distribution
 from resolver_circuits.validation.linear_yield import YieldMethod
 
-STUDY = Study(200, 0, (0.0, 70.0), Distribution.UNIFORM, 0.25)
+STUDY = Study(200, 0, (0.0, 70.0), Distribution.UNIFORM)
 
 
 def _timed(spec: Spec, study: Study) -> tuple[Choice, float]:

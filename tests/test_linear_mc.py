@@ -162,7 +162,7 @@ def test_a_disagreeing_confirmation_falls_back_to_the_ngspice_monte_carlo(
     from resolver_circuits.validation.linear_report import method_section
 
     monkeypatch.setattr(linear_yield, "AGREEMENT_PCT_FS", -1.0)  # no board can agree
-    study = Study(20, 0, (0.0, 70.0), Distribution.UNIFORM, 0.25, points=60, bandwidth_hz=0.0)
+    study = Study(20, 0, (0.0, 70.0), Distribution.UNIFORM, points=60, bandwidth_hz=0.0)
     choice = choose_parts(
         builtin("one-dof"),
         replace(study, linear_boards=3_000),

@@ -130,14 +130,14 @@ def _yield_method(text: str) -> YieldMethod:
 
 
 def board_study(args: argparse.Namespace, options: CircuitOptions) -> Study:
-    """The Monte Carlo study the options ask for (``draws`` 0: none), judged against the
-    circuit options' one error goal (``board_options`` sets it from ``--error-goal``)."""
+    """The Monte Carlo study the options ask for (``draws`` 0: none); boards are judged
+    against the circuit options' one error goal (``board_options`` sets it from
+    ``--error-goal``)."""
     return Study(
         draws=int(DRAWS.check(number(args.monte_carlo, "--monte-carlo", 0, True), "--monte-carlo")),
         seed=int(number(args.mc_seed, "--mc-seed", 0, integer=True)),
         temperature_c=_temperature(args.temperature),
         distribution=Distribution(args.distribution),
-        goal_pct_fs=options.error_goal_pct_fs,
         points=int(number(args.mc_points, "--mc-points", 20, integer=True, high=DC_POINTS.high)),
         bandwidth_hz=number(args.bandwidth_hz, "--bandwidth-hz", 0.0),
         driver_bandwidth_hz=number(args.driver_bandwidth_hz, "--driver-bandwidth-hz", 1.0),

@@ -121,7 +121,8 @@ def board_side(
         error = result.nominal.max_pct_fs
     if crossings is None and study.bandwidth_hz > 0:
         with NgspiceSession(workers=1, timeout_s=600.0) as session:
-            crossings = zero_crossings(result, study.bandwidth_hz, study.goal_pct_fs, session)
+            goal = result.circuit.options.error_goal_pct_fs
+            crossings = zero_crossings(result, study.bandwidth_hz, goal, session)
     o = result.circuit.options
     side = BoardSide(f"{o.grade.name}, {o.resistors.key}", draws, float(error), _sweep(crossings))
     return side, result
@@ -154,13 +155,19 @@ def run(args: argparse.Namespace) -> int:
     bias_n = spec.circuit.max_bias_n
     chain = DigitalChain(resolver, spec.max_torque_nm, chain_options, bias_n, compiler)
     try:
-        digital = chain_metrics(chain, study.bandwidth_hz, study.goal_pct_fs)
+        digital = chain_metrics(chain, study.bandwidth_hz, options.error_goal_pct_fs)
         board, result = board_side(spec, study, options, args.tree)
         log_errors = _log_errors(log, chain, spec, result) if log is not None else None
     finally:
         chain.close()
     comparison = Comparison(
-        spec.name, study.goal_pct_fs, study.bandwidth_hz, chain_options, digital, board, log_errors
+        spec.name,
+        options.error_goal_pct_fs,
+        study.bandwidth_hz,
+        chain_options,
+        digital,
+        board,
+        log_errors,
     )
     files: dict[str, str | bytes] = {
         "compare.json": comparison_document(comparison),

@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
         spec = builtin(name)
         started = time.perf_counter()
         _progress(f"{name}: choosing parts ({args.monte_carlo} boards per candidate)")
-        study = Study(args.monte_carlo, 0, (0.0, 70.0), Distribution.UNIFORM, 0.25)
+        study = Study(args.monte_carlo, 0, (0.0, 70.0), Distribution.UNIFORM)
         choice = choose_parts(spec, study, report=_progress)
         result = choice.best.build
         assessment = Assessment(choice, None, choice.best.crossings)

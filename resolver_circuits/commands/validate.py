@@ -106,7 +106,11 @@ def _assess(
         _progress(f"zero crossings: sines and ramps up to {bandwidth:g} Hz")
         with NgspiceSession(workers=1, timeout_s=600.0) as session:
             crossings = zero_crossings(
-                result, bandwidth, study.goal_pct_fs, session, study.driver_bandwidth_hz
+                result,
+                bandwidth,
+                result.circuit.options.error_goal_pct_fs,
+                session,
+                study.driver_bandwidth_hz,
             )
     if choice is None and worst is None and crossings is None:
         return None

@@ -137,13 +137,13 @@ def candidates(
 
 @dataclass(frozen=True, slots=True)
 class Study:
-    """How to draw boards: count, seed, temperature range, distribution, goal, parallelism."""
+    """How to draw boards: count, seed, temperature range, distribution, parallelism (the
+    goal is the circuit options' ``error_goal_pct_fs``)."""
 
     draws: int
     seed: int
     temperature_c: tuple[float, float]
     distribution: Distribution
-    goal_pct_fs: float
     points: int = 500
     bandwidth_hz: float = 1000.0
     driver_bandwidth_hz: float = DRIVER_BANDWIDTH_HZ
@@ -240,7 +240,7 @@ def _ngspice(bench: Bench, study: Study) -> MonteCarlo:
         bench,
         study.draws,
         study.seed,
-        goal_pct_fs=study.goal_pct_fs,
+        goal_pct_fs=bench.circuit.options.error_goal_pct_fs,
         jobs=study.jobs,
         scheduler=study.scheduler,
         progress=study.progress,
@@ -250,7 +250,8 @@ def _ngspice(bench: Bench, study: Study) -> MonteCarlo:
 
 def _linear_trial(trial: Trial, bench: Bench, study: Study, shared: SharedWork) -> Trial:
     """The linear yield of a trial and, when its confirmation disagrees, the ngspice one."""
-    evidence = linear_yield(bench, shared, study.seed, study.goal_pct_fs, study.linear_boards)
+    goal = bench.circuit.options.error_goal_pct_fs
+    evidence = linear_yield(bench, shared, study.seed, goal, study.linear_boards)
     check = evidence.confirmation
     if check is None or check.agrees:
         return replace(trial, monte_carlo=evidence.linear, linear=evidence)
@@ -290,5 +291,9 @@ def _crossings(result: Build, study: Study) -> ZeroCrossings | None:
         return None
     with NgspiceSession(workers=1, timeout_s=600.0) as session:
         return zero_crossings(
-            result, study.bandwidth_hz, study.goal_pct_fs, session, study.driver_bandwidth_hz
+            result,
+            study.bandwidth_hz,
+            result.circuit.options.error_goal_pct_fs,
+            session,
+            study.driver_bandwidth_hz,
         )
