@@ -36,11 +36,10 @@ def rref(matrix: Sequence[Sequence[Scalar]]) -> tuple[list[list[Scalar]], list[i
     """
     rows = [list(r) for r in matrix]
     n_cols = len(rows[0]) if rows else 0
-    exact = is_exact(rows)
-    if exact:
+    if is_exact(rows):
         return _exact_rref(rows, n_cols)
     scale = max((abs(float(x)) for r in rows for x in r), default=0.0)
-    tol = 0.0 if exact else RANK_RTOL * max(scale, 1e-300) * max(len(rows), n_cols)
+    tol = RANK_RTOL * max(scale, 1e-300) * max(len(rows), n_cols)
     pivots: list[int] = []
     r = 0
     for col in range(n_cols):
