@@ -147,6 +147,7 @@ def test_missing_ngspice_is_one_line_with_the_install_command(
 
 
 @pytest.mark.spice
+@pytest.mark.slow
 def test_validate_writes_metrics_and_report(tmp_path: Path) -> None:
     from resolver_circuits.cli import main
 

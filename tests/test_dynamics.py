@@ -168,6 +168,7 @@ def test_eq7_error_decays_as_critically_damped(scenario, manip, tensions):
     assert np.max(np.abs(run.error_rad[-1])) < 2e-3
 
 
+@pytest.mark.slow
 def test_heuristic_pretension_keeps_tensions_positive(experiment):
     biased, unbiased = experiment.with_bias.metrics(), experiment.without_bias.metrics()
     assert experiment.bias_n > 0.1
@@ -176,6 +177,7 @@ def test_heuristic_pretension_keeps_tensions_positive(experiment):
     assert np.min(experiment.without_bias.tension_cmd_n) >= -1e-12  # the command is fine
 
 
+@pytest.mark.slow
 def test_default_scenario_has_the_papers_magnitudes(experiment):
     """Fig. 11: peak motor torque 7.64e4 dyne*cm; Fig. 12: bias 1.67e4 dyne."""
     metrics = experiment.with_bias.metrics()
@@ -184,6 +186,7 @@ def test_default_scenario_has_the_papers_magnitudes(experiment):
     assert metrics.final_error_rad < 1e-4
 
 
+@pytest.mark.slow
 def test_mujoco_tendons_agree_with_eq5(scenario, manip, tensions, experiment):
     trans = transmission(scenario.structure, scenario.radii_m, scenario.motors)
     plant = mujoco_tendon_plant(manip, trans, timestep_s=1e-4)
