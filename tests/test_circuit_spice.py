@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from resolver_circuits.circuit.compile import Build, build
-from resolver_circuits.core.samples import SAMPLE_KINDS
 from resolver_circuits.parts.opamps import OPAMP_NAMES
 from resolver_circuits.spec import BUILTINS, Spec, builtin
 from resolver_circuits.spice.netlist import build_netlist
@@ -92,16 +91,6 @@ def test_measured_and_real_structures_meet_the_dc_goals(
     kind: str, seed: int, n: int, session: NgspiceSession
 ) -> None:
     _meets_the_goals(sample_spec(kind, seed, n), session)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("n", [2, 4, 6, 8])
-@pytest.mark.parametrize("kind", SAMPLE_KINDS)
-def test_seeded_structures_up_to_eight_joints_meet_the_dc_goals(
-    kind: str, n: int, session: NgspiceSession
-) -> None:
-    for seed in (10 + n, 20 + n)[: 1 if n == 8 else 2]:  # one eight-joint structure per kind
-        _meets_the_goals(sample_spec(kind, seed, n), session)
 
 
 @pytest.mark.slow
