@@ -2,7 +2,7 @@
 PY := .venv/bin/python
 OUT ?= out
 
-.PHONY: setup demo test lint typecheck pytest generated bench clean
+.PHONY: setup demo test lint typecheck pytest lint-checks type-checks tests generated bench clean
 
 setup:
 	@scripts/setup.sh
@@ -11,16 +11,28 @@ demo: setup
 	$(PY) -m resolver_circuits demo -o $(OUT)
 
 lint: setup
+	@$(MAKE) --no-print-directory lint-checks
+
+typecheck: setup
+	@$(MAKE) --no-print-directory type-checks
+
+pytest: setup
+	@$(MAKE) --no-print-directory tests
+
+# The three checks at once, each printing its output when it ends: mypy is one process, so
+# while it runs pytest's two workers (xdist) share the machine with it instead of waiting.
+test: setup
+	@$(MAKE) --no-print-directory -j 3 --output-sync=target lint-checks type-checks tests
+
+lint-checks:
 	.venv/bin/ruff check resolver_circuits tests benchmarks scripts
 	.venv/bin/ruff format --check resolver_circuits tests benchmarks scripts
 
-typecheck: setup
+type-checks:
 	.venv/bin/mypy
 
-pytest: setup
+tests:
 	$(PY) -m pytest -q
-
-test: lint typecheck pytest
 
 generated: setup
 	$(PY) scripts/update_generated.py

@@ -52,7 +52,7 @@ def one_dof() -> Circuit:
 
 @pytest.fixture(scope="module")
 def session() -> Iterator[NgspiceSession]:
-    with NgspiceSession(workers=1, timeout_s=60.0) as shared:
+    with NgspiceSession(workers=1) as shared:
         yield shared
 
 

@@ -143,7 +143,7 @@ def test_delay_error_bound_is_zero_for_a_common_delay_and_linear_in_the_delays()
 
 @pytest.fixture(scope="module")
 def session() -> Iterator[NgspiceSession]:
-    with NgspiceSession(workers=1, timeout_s=120.0) as shared:
+    with NgspiceSession(workers=1) as shared:
         yield shared
 
 

@@ -27,7 +27,7 @@ pytestmark = pytest.mark.spice
 
 @pytest.fixture(scope="module")
 def session() -> Iterator[NgspiceSession]:
-    with NgspiceSession(workers=1, timeout_s=60.0) as shared:
+    with NgspiceSession(workers=1) as shared:
         yield shared
 
 

@@ -93,7 +93,7 @@ b_sink y 0 i=0.5*tanh(v(y))
 
 @pytest.fixture(scope="module")
 def session() -> Iterator[NgspiceSession]:
-    with NgspiceSession(workers=2, timeout_s=60.0) as shared:
+    with NgspiceSession(workers=2) as shared:
         yield shared
 
 

@@ -29,7 +29,7 @@ ORDERABLE = [n for n in OPAMP_NAMES if n != "ideal"]
 
 @pytest.fixture(scope="module")
 def session() -> Iterator[NgspiceSession]:
-    with NgspiceSession(workers=1, timeout_s=60.0) as shared:
+    with NgspiceSession(workers=1) as shared:
         yield shared
 
 

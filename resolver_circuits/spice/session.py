@@ -191,7 +191,7 @@ class NgspiceSession:
     """
 
     def __init__(
-        self, workers: int = 1, timeout_s: float = 120.0, max_jobs_per_worker: int = 200
+        self, workers: int = 1, timeout_s: float = 600.0, max_jobs_per_worker: int = 200
     ) -> None:
         if workers < 1 or timeout_s <= 0 or max_jobs_per_worker < 1:
             raise ValueError(
