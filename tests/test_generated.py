@@ -91,3 +91,44 @@ def test_the_docs_quote_the_spec_hash_of_the_files_they_show() -> None:
     sheet = (ROOT / "docs" / "kicad" / "fully-coupled.kicad_sch").read_text(encoding="utf-8")
     assert quoted and set(quoted) == {expected}, "docs/hardware.md quotes a stale spec hash"
     assert f'"spec sha256 {expected}"' in sheet, "docs/kicad is stale: make generated"
+
+
+def test_the_parts_record_is_of_todays_builtins() -> None:
+    """specs/parts_chosen.json holds one entry per built-in spec, the documented board and
+    built-in scenario, each for today's request and study (else: make generated)."""
+    from resolver_circuits.commands.artifacts import recorded_targets
+    from resolver_circuits.commands.chosen_parts import (
+        build_defaults,
+        parts_record,
+        request_sha256,
+    )
+    from resolver_circuits.validation.parts_record import study_sha256
+
+    record, targets = parts_record(), recorded_targets()
+    assert [e.name for e in record.entries] == list(targets), "make generated"
+    for name, (spec, board) in targets.items():
+        options, study = build_defaults(spec, board)
+        entry = record.entry(name)
+        assert entry.request_sha256 == request_sha256(spec, options), f"{name}: make generated"
+        assert entry.study_sha256 == study_sha256(study), f"{name}: make generated"
+        assert record.lookup(request_sha256(spec, options), study) is not None
+
+
+@pytest.mark.slow
+@pytest.mark.spice
+def test_the_recorded_part_choice_is_what_build_chooses_today() -> None:
+    """The part choice rerun for one-dof (the cheapest built-in) picks the recorded parts, and
+    the board it validated is the committed netlist."""
+    from resolver_circuits.commands.chosen_parts import build_defaults, parts_record, request_sha256
+    from resolver_circuits.spec import builtin
+    from resolver_circuits.spice.netlist import build_netlist
+    from resolver_circuits.validation.choose import choose_parts
+    from resolver_circuits.validation.parts_record import RecordEntry
+
+    spec = builtin("one-dof")
+    options, study = build_defaults(spec)
+    choice = choose_parts(spec, study, None, options)
+    rerun = RecordEntry.of_choice("one-dof", request_sha256(spec, options), study, choice)
+    assert rerun == parts_record().entry("one-dof"), "the part choice changed: make generated"
+    committed = (ROOT / "netlists" / "one-dof.cir").read_text(encoding="utf-8")
+    assert build_netlist(choice.best.build) == committed

@@ -1,5 +1,6 @@
 """Every file of one ``build`` describes one design: the same parts, values and part numbers in
-the SPICE netlist, the KiCad netlist, the KiCad schematic, the BOM and ``circuit.json``.
+the SPICE netlist, the KiCad netlist, the KiCad schematic, the BOM and ``circuit.json``; and
+the committed examples (netlists/, docs/kicad/) are the boards of the recorded part choice.
 
 The files are read back from the output folder as a person (or KiCad) would read them, each by
 its own reader: SPICE element lines, kinparse for the KiCad netlist, kiutils for the
@@ -12,16 +13,26 @@ import csv
 import io
 import json
 import math
+import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 from kinparse import parse_netlist
 
 from resolver_circuits.cli import main
+from resolver_circuits.commands.artifacts import DOC_ENTRY, DOC_STRUCTURE, doc_build
+from resolver_circuits.commands.chosen_parts import build_defaults, parts_record, request_sha256
 from resolver_circuits.parts.board_parts import COMPARATOR, QUAD_COMPARATOR, REFERENCE
 from resolver_circuits.parts.opamps import find_grade
-from resolver_circuits.spec import BUILTINS
+from resolver_circuits.parts.passives import RESISTORS
+from resolver_circuits.spec import BUILTINS, builtin
+from resolver_circuits.spice.netlist import build_netlist
+from resolver_circuits.validation.parts_record import RecordEntry
 from tests.kicad_readers import schematic_symbols, spice_elements
+
+ROOT = Path(__file__).resolve().parent.parent
+NETLISTS = ROOT / "netlists"
 
 SI = {"p": 1e-12, "n": 1e-9, "u": 1e-6, "m": 1e-3, "k": 1e3, "M": 1e6}
 
@@ -56,29 +67,135 @@ def _agree(expected: float, shown: str, what: str) -> None:
     assert math.isclose(_number(shown), expected, rel_tol=5e-3), (what, shown, expected)
 
 
+def _check_one_design(
+    spice_text: str,
+    kicad_net: Path,
+    bom: dict[str, tuple[str, str]] | None = None,
+    sheet: Path | None = None,
+    document: dict[str, Any] | None = None,
+) -> dict[str, float]:
+    """Every resistor and capacitor of the SPICE netlist has its value in the KiCad netlist,
+    the BOM and the schematic (those given), and ``circuit.json``'s stage resistors are the
+    netlist's; returns the SPICE values."""
+    spice = _spice_values(spice_text)
+    kicad = {p.ref: p.value for p in parse_netlist(str(kicad_net)).parts}
+    symbols = {ref: v for ref, _, v, _, _ in schematic_symbols(sheet)} if sheet else {}
+    for designator, value in spice.items():
+        _agree(value, kicad[designator], f"{kicad_net.name} {designator}")
+        if bom is not None:
+            _agree(value, bom[designator][0], f"bom.csv {designator}")
+        if sheet is not None:
+            _agree(value, symbols[designator], f"{sheet.name} {designator}")
+    if bom is not None:
+        assert set(bom) == set(kicad)
+    if sheet is not None:
+        assert set(kicad) <= {ref for ref in symbols if not ref.startswith("#")}
+    for stage in (document or {"stages": []})["stages"]:
+        for source in stage["inputs"]:
+            if len(source["resistors"]) == 1 and not source.get("t_network"):
+                (r,) = source["resistors"]
+                assert math.isclose(source["ohm"], spice[r], rel_tol=1e-5), (r, source["ohm"])
+    return spice
+
+
+def _opamp_mpns(mpns: dict[str, str]) -> set[str]:
+    """The op-amp packages' part numbers (the board's other ICs left out)."""
+    board_ics = {REFERENCE.mpn, COMPARATOR.mpn, QUAD_COMPARATOR.mpn}  # reference, supervisor
+    return {mpn for d, mpn in mpns.items() if d.startswith("U") and mpn not in board_ics}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", BUILTINS)
 def test_every_file_of_a_build_shows_the_same_parts(name: str, tmp_path: Path) -> None:
     out = tmp_path / name
     assert main(["build", name, "-o", str(out), "--board", "--grade", "OPA4277UA"]) == 0
-    spice = _spice_values((out / f"{name}.cir").read_text(encoding="utf-8"))
     bom = _bom((out / "bom.csv").read_text(encoding="utf-8"))
-    kicad = {p.ref: p.value for p in parse_netlist(str(out / f"{name}.net")).parts}
-    symbols = {ref: value for ref, _, value, _, _ in schematic_symbols(out / f"{name}.kicad_sch")}
-    for designator, value in spice.items():
-        _agree(value, bom[designator][0], f"bom.csv {designator}")
-        _agree(value, kicad[designator], f"{name}.net {designator}")
-        _agree(value, symbols[designator], f"{name}.kicad_sch {designator}")
-    assert set(bom) == set(kicad)
-    assert set(kicad) <= {ref for ref in symbols if not ref.startswith("#")}
     document = json.loads((out / "circuit.json").read_text(encoding="utf-8"))
-    for stage in document["stages"]:
-        for source in stage["inputs"]:
-            if len(source["resistors"]) == 1 and not source.get("t_network"):
-                (r,) = source["resistors"]
-                assert math.isclose(source["ohm"], spice[r], rel_tol=1e-5), (r, source["ohm"])
-    board_ics = {REFERENCE.mpn, COMPARATOR.mpn, QUAD_COMPARATOR.mpn}  # reference, supervisor
-    opamps = {mpn for d, (_, mpn) in bom.items() if d.startswith("U") and mpn not in board_ics}
+    _check_one_design(
+        (out / f"{name}.cir").read_text(encoding="utf-8"),
+        out / f"{name}.net",
+        bom,
+        out / f"{name}.kicad_sch",
+        document,
+    )
+    board_ics = {REFERENCE.mpn, COMPARATOR.mpn, QUAD_COMPARATOR.mpn}
     assert board_ics <= {mpn for _, mpn in bom.values()}
-    assert opamps == {find_grade("OPA4277UA")[1].quad_mpn}
+    assert _opamp_mpns({d: mpn for d, (_, mpn) in bom.items()}) == {
+        find_grade("OPA4277UA")[1].quad_mpn
+    }
     assert document["parts"]["opamp_grade"] == "OPA4277UA"
+
+
+def _net_fields(path: Path) -> dict[str, dict[str, str]]:
+    """designator -> its KiCad netlist fields (Manufacturer, MPN)."""
+    return {
+        p.ref: {str(f.name): str(f.value) for f in p.fields} for p in parse_netlist(str(path)).parts
+    }
+
+
+def _title_comments(path: Path) -> list[str]:
+    """The title block's comments of a KiCad netlist or schematic, in order."""
+    text = path.read_text(encoding="utf-8")
+    pattern = r'\(comment \(number "\d"\) \(value "([^"]*)"\)\)|\(comment \d "([^"]*)"\)'
+    return [a or b for a, b in re.findall(pattern, text)]
+
+
+def _check_parts_of_record(
+    entry: RecordEntry,
+    mpns: dict[str, str],
+    title: list[str],
+    expected_hash: str,
+    document: dict[str, Any] | None,
+    spice: dict[str, float],
+) -> None:
+    """The op-amp MPN, the resistors' MPNs, circuit.json's parts and the title block are the
+    recorded part choice's."""
+    grade = find_grade(entry.parts.grade)[1]
+    assert _opamp_mpns(mpns) == {grade.quad_mpn}, (entry.name, _opamp_mpns(mpns))
+    elsewhere = {}
+    if document is not None:
+        assert document["parts"]["opamp_grade"] == entry.parts.grade
+        assert document["parts"]["resistor_family"] == entry.parts.resistors
+        elsewhere = {
+            e["resistor"]: e["family"] for e in document["parts"].get("ordered_elsewhere", [])
+        }
+    for designator, ohm in spice.items():
+        if designator.startswith("R"):
+            family = RESISTORS[elsewhere.get(designator, entry.parts.resistors)]
+            assert mpns[designator] == family.mpn(ohm), (entry.name, designator)
+    assert title[0] == f"spec sha256 {expected_hash}", (entry.name, title)
+    assert f"op-amp {entry.parts.grade} ({entry.parts.opamp})" in title[1], title
+    assert f"resistors {entry.parts.resistors}" in title[1], title
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_the_committed_netlists_are_one_design_with_the_chosen_parts(name: str) -> None:
+    """netlists/: the SPICE netlist, circuit.json and the KiCad netlist (values, MPNs, title
+    block) of each built-in show the one board built with its recorded part choice."""
+    entry = parts_record().entry(name)
+    document = json.loads((NETLISTS / f"{name}.circuit.json").read_text(encoding="utf-8"))
+    net = NETLISTS / f"{name}.net"
+    spice = _check_one_design((NETLISTS / f"{name}.cir").read_text(), net, document=document)
+    mpns = {d: f.get("MPN", "") for d, f in _net_fields(net).items()}
+    spec = builtin(name)
+    expected = request_sha256(spec, entry.parts.options(build_defaults(spec)[0]))
+    _check_parts_of_record(entry, mpns, _title_comments(net), expected, document, spice)
+
+
+def test_the_documented_board_is_one_design_with_the_chosen_parts() -> None:
+    """docs/kicad/: the BOM, KiCad netlist and schematic of ``build fully-coupled --board``
+    show one board, with the recorded part choice's op-amp and resistors, and the title
+    block's hash is that build's (the docs quoting it: test_generated.py)."""
+    entry = parts_record().entry(DOC_ENTRY)
+    kicad = ROOT / "docs" / "kicad"
+    bom = _bom((kicad / "bom.csv").read_text(encoding="utf-8"))
+    sheet = kicad / f"{DOC_STRUCTURE}.kicad_sch"
+    net = kicad / f"{DOC_STRUCTURE}.net"
+    spice_text = build_netlist(doc_build())
+    spice = _check_one_design(spice_text, net, bom, sheet)
+    mpns = {d: mpn for d, (_, mpn) in bom.items()}
+    assert mpns == {d: f.get("MPN", "") for d, f in _net_fields(net).items()}
+    spec = builtin(DOC_STRUCTURE)
+    expected = request_sha256(spec, entry.parts.options(build_defaults(spec, board=True)[0]))
+    for title in (_title_comments(net), _title_comments(sheet)):
+        _check_parts_of_record(entry, mpns, title, expected, None, spice)

@@ -54,4 +54,7 @@ def test_wheel_installs_and_runs_outside_the_checkout(tmp_path: Path) -> None:
     assert (work / "built" / "stanford-jpl.kicad_sch").is_file()  # vendored symbols shipped
     _run([cli, "simulate", "paper-3dof", "-o", "sim"], work)
     summary = (work / "sim" / "summary.json").read_text()
-    assert '"source": "tl07x"' in summary
+    from resolver_circuits.commands.chosen_parts import parts_record  # the record is shipped
+
+    label = parts_record().entry("scenario paper-3dof").parts.label
+    assert f'"source": "{label}"' in summary

@@ -71,11 +71,20 @@ def _keys(document: object) -> set[str]:
 
 
 @pytest.mark.slow
-def test_the_circuit_is_checked_by_default(tmp_path: Path) -> None:
+def test_the_circuit_is_checked_by_default(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """By default with the parts ``build`` chooses for the scenario's spec, said in one line."""
+    from resolver_circuits.commands.chosen_parts import parts_record
+
     out = tmp_path / "default"
     assert main(["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]) == 0
     data = summary(out)
-    assert data["circuit"]["source"] == "tl07x"  # type: ignore[index]
+    label = parts_record().entry("scenario paper-3dof").parts.label
+    assert data["circuit"]["source"] == label  # type: ignore[index]
+    assert f"simulate: parts: {label}, the part choice of `build fully-coupled`" in (
+        capsys.readouterr().err
+    )
     assert data["circuit_max_error_pct_fs"] < 0.25  # type: ignore[operator]
     assert (out / "paper-3dof-circuit-error.svg").is_file()
 

@@ -27,6 +27,9 @@ from resolver_circuits.validation.linear_mc import LINEAR_BOARDS
 from resolver_circuits.validation.linear_yield import YieldMethod
 from resolver_circuits.validation.parallel import check_scheduler_address
 
+#: Boards per candidate of ``build``'s part choice in ngspice (``--monte-carlo``'s default).
+BUILD_DRAWS = 200
+
 
 def add_board_arguments(p: Any, draws_default: int) -> None:
     """Register the shared options on a subcommand parser."""

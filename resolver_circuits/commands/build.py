@@ -17,7 +17,12 @@ from resolver_circuits.circuit.compile import Build, build
 from resolver_circuits.circuit.options import Lowering
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.artifacts import bringup_file, text_files
-from resolver_circuits.commands.boards import add_board_arguments, board_options, board_study
+from resolver_circuits.commands.boards import (
+    BUILD_DRAWS,
+    add_board_arguments,
+    board_options,
+    board_study,
+)
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.errors import SpecError
 from resolver_circuits.hardware.assembly import Board, board_of_build
@@ -34,7 +39,7 @@ from resolver_circuits.validation.faults import fault_cases, faults_json, faults
 
 EXIT_GOAL_MISSED = 1
 EXIT_UNROUTED = 3
-DRAWS = 200
+DRAWS = BUILD_DRAWS
 
 
 def register(sub: Any) -> None:

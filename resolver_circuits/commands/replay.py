@@ -37,13 +37,17 @@ def register(sub: Any) -> None:
     p.set_defaults(run=run)
 
 
+def _progress(message: str) -> None:
+    print(f"replay: {message}", file=sys.stderr, flush=True)
+
+
 def run(args: argparse.Namespace) -> int:
     check_output_folder(args.output)
     BIAS_N.check(args.bias, "--bias")
     spec = resolve_spec(args.spec)
     text = read_text(args.torques, "torque log", InputError)
     log = parse_torque_log(text, spec.structure.joints, args.bias, Path(args.torques).name)
-    label, bundle = chosen_circuit(args, spec)
+    label, bundle = chosen_circuit(args, spec, _progress)
     check_full_scale(log, bundle.interface)
     with tqdm(total=len(log.t_s), unit="sample", file=sys.stderr, disable=None) as bar:
         result = replay(spec, (label, bundle), log, bar.update)

@@ -1,5 +1,6 @@
 """``resolver-circuits simulate SCENARIO -o DIR``: the closed loop with and without the heuristic
-pretension, and the resolver circuit (TL07x-class by default) in ngspice along the trajectory."""
+pretension, and the resolver circuit (by default with the parts ``build`` chooses for the
+scenario's spec) in ngspice along the trajectory."""
 
 from __future__ import annotations
 
@@ -71,21 +72,21 @@ def _progress(message: str) -> None:
 def circuit_to_check(
     args: argparse.Namespace, scenario: Scenario
 ) -> tuple[str, NetlistBundle] | None:
-    """(label, circuit) from --netlist/--interface or --opamp (default: the spec's op-amp);
-    None with --no-circuit.
+    """(label, circuit) from --netlist/--interface, --parts-from or --opamp/--grade (default:
+    the parts ``build`` chooses for the scenario's spec); None with --no-circuit.
 
     Raises:
         CircuitError: conflicting or incomplete options, or unreadable files.
     """
-    given = [args.netlist is not None, args.interface is not None]
-    given += [args.opamp is not None, args.model is not None]
+    given = [args.netlist, args.interface, args.opamp, args.model, args.grade, args.parts_from]
     if args.no_circuit:
-        if any(given):
+        if any(g is not None for g in given):
             raise CircuitError(
-                "--no-circuit cannot be combined with --netlist, --interface or --opamp"
+                "--no-circuit cannot be combined with --netlist, --interface, --parts-from, "
+                "--opamp or --grade"
             )
         return None
-    return chosen_circuit(args, scenario.spec)
+    return chosen_circuit(args, scenario.spec, _progress)
 
 
 def _chain_options(args: argparse.Namespace, rate_hz: float) -> ChainOptions:

@@ -121,7 +121,8 @@ def title_block(spec: Request, circuit: Circuit, tree: str, revision: str = "A")
         spec_hash=spec_hash(spec),
         comments=(
             f"spec sha256 {spec_hash(spec)}",
-            f"tree {tree}; op-amp {circuit.options.opamp}, {circuit.options.package}",
+            f"tree {tree}; op-amp {circuit.options.grade.name} ({circuit.options.opamp}), "
+            f"{circuit.options.package}; resistors {circuit.options.resistors.key}",
             TOOL,
         ),
     )

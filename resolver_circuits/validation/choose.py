@@ -32,6 +32,7 @@ from resolver_circuits.validation.driver_view import DRIVER_BANDWIDTH_HZ
 from resolver_circuits.validation.linear_mc import LINEAR_BOARDS, SharedWork
 from resolver_circuits.validation.linear_yield import LinearEvidence, YieldMethod, linear_yield
 from resolver_circuits.validation.montecarlo import Bench, MonteCarlo, bench_of, monte_carlo
+from resolver_circuits.validation.parts_record import ChosenParts
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,14 +49,7 @@ class Candidate:
         return f"{self.grade} + {self.resistors}"
 
     def options(self, base: CircuitOptions) -> CircuitOptions:
-        family = RESISTORS[self.resistors]
-        return replace(
-            base,
-            opamp=self.opamp,
-            opamp_grade=self.grade,
-            resistor_family=self.resistors,
-            resistor_tolerance_pct=family.tolerance_pct,
-        )
+        return ChosenParts(self.opamp, self.grade, self.resistors).options(base)
 
 
 @dataclass(frozen=True)
