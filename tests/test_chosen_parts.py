@@ -22,7 +22,8 @@ from resolver_circuits.commands.chosen_parts import (
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.parts.types import OpAmpKey
 from resolver_circuits.spec import builtin
-from resolver_circuits.validation.parts_record import ChosenParts, PartsRecord, RecordEntry
+from resolver_circuits.validation.parts_record import PartsRecord, RecordEntry
+from resolver_circuits.validation.picked_parts import ChosenParts
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -35,12 +35,8 @@ from resolver_circuits.spec import Spec
 from resolver_circuits.spice.netlist import build_netlist
 from resolver_circuits.textfiles import read_text
 from resolver_circuits.validation.choose import Study, choose_parts
-from resolver_circuits.validation.parts_record import (
-    RECORD_FILE,
-    ChosenParts,
-    PartsRecord,
-    RecordEntry,
-)
+from resolver_circuits.validation.parts_record import RECORD_FILE, PartsRecord, RecordEntry
+from resolver_circuits.validation.picked_parts import ChosenParts
 
 #: ``circuit.json``'s name for the pass that adds the input buffers (``--board``).
 _BUFFERS_PASS = "input buffers"
@@ -109,7 +105,7 @@ def circuit_with(spec: Spec, options: CircuitOptions) -> tuple[str, NetlistBundl
     """(label, netlist and interface) of ``spec``'s build with ``options``' parts."""
     result = build(spec, options=options)
     bundle = NetlistBundle(build_netlist(result), result.circuit.interface)
-    return ChosenParts.of(options).label, bundle
+    return f"{options.grade.name} + {options.resistors.key}", bundle
 
 
 def parts_from(path: str, spec: Spec) -> tuple[CircuitOptions, str]:

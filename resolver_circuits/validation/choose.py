@@ -32,7 +32,7 @@ from resolver_circuits.validation.driver_view import DRIVER_BANDWIDTH_HZ
 from resolver_circuits.validation.linear_mc import LINEAR_BOARDS, SharedWork
 from resolver_circuits.validation.linear_yield import LinearEvidence, YieldMethod, linear_yield
 from resolver_circuits.validation.montecarlo import Bench, MonteCarlo, bench_of, monte_carlo
-from resolver_circuits.validation.parts_record import ChosenParts
+from resolver_circuits.validation.picked_parts import ChosenParts
 
 
 @dataclass(frozen=True, slots=True)

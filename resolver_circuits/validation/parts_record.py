@@ -15,18 +15,15 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass
+from typing import Any
 
-from resolver_circuits.circuit.options import CircuitOptions
 from resolver_circuits.errors import CircuitError
 from resolver_circuits.jsontext import canonical_json, json_text
-from resolver_circuits.parts.opamps import OPAMPS, find_grade
-from resolver_circuits.parts.passives import RESISTORS
+from resolver_circuits.parts.opamps import OPAMPS
 from resolver_circuits.parts.types import OpAmpKey
-
-if TYPE_CHECKING:  # choose builds its candidates' options from ChosenParts
-    from resolver_circuits.validation.choose import Choice, Study
+from resolver_circuits.validation.choose import Choice, Study
+from resolver_circuits.validation.picked_parts import ChosenParts
 
 RECORD_FILE = "parts_chosen.json"
 #: The fields of a ``Study`` that can change what the choice picks (not how it is run).
@@ -42,42 +39,6 @@ _STUDY_FIELDS = (
     "yield_method",
     "linear_boards",
 )
-
-
-@dataclass(frozen=True, slots=True)
-class ChosenParts:
-    """What the part choice decides: an op-amp family and grade, and a resistor family."""
-
-    opamp: OpAmpKey
-    grade: str
-    resistors: str
-
-    def __post_init__(self) -> None:
-        family, grade = find_grade(self.grade)
-        if family.key != self.opamp or grade.name != self.grade:
-            raise CircuitError(f"op-amp grade {self.grade!r} is not a {self.opamp} grade")
-        if self.resistors not in RESISTORS:
-            known = ", ".join(RESISTORS)
-            raise CircuitError(f"resistor family {self.resistors!r}; expected one of {known}")
-
-    @property
-    def label(self) -> str:
-        return f"{self.grade} + {self.resistors}"
-
-    def options(self, base: CircuitOptions) -> CircuitOptions:
-        """``base`` with these parts (the resistor tolerance is the family's)."""
-        return replace(
-            base,
-            opamp=self.opamp,
-            opamp_grade=self.grade,
-            resistor_family=self.resistors,
-            resistor_tolerance_pct=RESISTORS[self.resistors].tolerance_pct,
-        )
-
-    @classmethod
-    def of(cls, options: CircuitOptions) -> ChosenParts:
-        """The parts a build's options name."""
-        return cls(options.opamp, options.grade.name, options.resistors.key)
 
 
 @dataclass(frozen=True, slots=True)
