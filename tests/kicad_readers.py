@@ -190,3 +190,17 @@ def schematic_symbols(path: Path) -> list[tuple[str, str, str, str, int]]:
         props = {p.key: p.value for p in s.properties}
         out.append((props["Reference"], s.libId, props["Value"], props["Footprint"], s.unit))
     return out
+
+
+_COMP = re.compile(
+    r'\(comp\s+\(ref "([^"]*)"\)\s+\(value "([^"]*)"\)(.*?)(?=\(comp\s|\(libparts|\Z)', re.S
+)
+_FIELD = re.compile(r'\(field \(name "([^"]*)"\) "([^"]*)"\)')
+
+
+def netlist_components(path: Path) -> dict[str, tuple[str, dict[str, str]]]:
+    """reference -> (value, fields such as Manufacturer and MPN) of every component of a KiCad
+    netlist (``.net``), read with two regular expressions: kinparse reads the same in seconds
+    per file, which the fast tests cannot afford (tests/test_one_design.py compares the two)."""
+    text = path.read_text(encoding="utf-8")
+    return {ref: (value, dict(_FIELD.findall(body))) for ref, value, body in _COMP.findall(text)}

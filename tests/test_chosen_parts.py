@@ -62,11 +62,12 @@ def test_an_unrecorded_spec_runs_the_part_choice_as_build_does(
 
 
 def _build_folder(tmp_path: Path, grade: str, family: str) -> Path:
-    """A folder holding a build's circuit.json with these parts (the committed one-dof's)."""
+    """A folder holding a build's circuit.json with these TL07x parts (the committed one-dof's
+    circuit.json otherwise)."""
     folder = tmp_path / "built"
     folder.mkdir()
     document = json.loads((ROOT / "netlists" / "one-dof.circuit.json").read_text())
-    document["parts"].update(opamp_grade=grade, resistor_family=family)
+    document["parts"].update(opamp_model="tl07x", opamp_grade=grade, resistor_family=family)
     (folder / "circuit.json").write_text(json.dumps(document))
     return folder
 

@@ -3,8 +3,9 @@ the SPICE netlist, the KiCad netlist, the KiCad schematic, the BOM and ``circuit
 the committed examples (netlists/, docs/kicad/) are the boards of the recorded part choice.
 
 The files are read back from the output folder as a person (or KiCad) would read them, each by
-its own reader: SPICE element lines, kinparse for the KiCad netlist, kiutils for the
-schematic, the csv module for the BOM.
+its own reader: SPICE element lines, the KiCad netlist's components by regular expression
+(checked against kinparse's reading in the slow test), kiutils for the schematic, the csv
+module for the BOM.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 import pytest
 from kinparse import parse_netlist
 
+from resolver_circuits.circuit.documents import circuit_json
 from resolver_circuits.cli import main
 from resolver_circuits.commands.artifacts import DOC_ENTRY, DOC_STRUCTURE, doc_build
 from resolver_circuits.commands.chosen_parts import build_defaults, parts_record, request_sha256
@@ -29,7 +31,7 @@ from resolver_circuits.parts.passives import RESISTORS
 from resolver_circuits.spec import BUILTINS, builtin
 from resolver_circuits.spice.netlist import build_netlist
 from resolver_circuits.validation.parts_record import RecordEntry
-from tests.kicad_readers import schematic_symbols, spice_elements
+from tests.kicad_readers import netlist_components, schematic_symbols, spice_elements
 
 ROOT = Path(__file__).resolve().parent.parent
 NETLISTS = ROOT / "netlists"
@@ -78,7 +80,7 @@ def _check_one_design(
     the BOM and the schematic (those given), and ``circuit.json``'s stage resistors are the
     netlist's; returns the SPICE values."""
     spice = _spice_values(spice_text)
-    kicad = {p.ref: p.value for p in parse_netlist(str(kicad_net)).parts}
+    kicad = {ref: value for ref, (value, _) in netlist_components(kicad_net).items()}
     symbols = {ref: v for ref, _, v, _, _ in schematic_symbols(sheet)} if sheet else {}
     for designator, value in spice.items():
         _agree(value, kicad[designator], f"{kicad_net.name} {designator}")
@@ -124,13 +126,14 @@ def test_every_file_of_a_build_shows_the_same_parts(name: str, tmp_path: Path) -
         find_grade("OPA4277UA")[1].quad_mpn
     }
     assert document["parts"]["opamp_grade"] == "OPA4277UA"
+    read = {p.ref: (p.value, {str(f.name): str(f.value) for f in p.fields}) for p in
+            parse_netlist(str(out / f"{name}.net")).parts}  # fmt: skip
+    assert read == netlist_components(out / f"{name}.net")  # the fast tests' reader is kinparse's
 
 
 def _net_fields(path: Path) -> dict[str, dict[str, str]]:
     """designator -> its KiCad netlist fields (Manufacturer, MPN)."""
-    return {
-        p.ref: {str(f.name): str(f.value) for f in p.fields} for p in parse_netlist(str(path)).parts
-    }
+    return {ref: fields for ref, (_, fields) in netlist_components(path).items()}
 
 
 def _title_comments(path: Path) -> list[str]:
@@ -145,24 +148,28 @@ def _check_parts_of_record(
     mpns: dict[str, str],
     title: list[str],
     expected_hash: str,
-    document: dict[str, Any] | None,
+    document: dict[str, Any],
     spice: dict[str, float],
 ) -> None:
     """The op-amp MPN, the resistors' MPNs, circuit.json's parts and the title block are the
     recorded part choice's."""
     grade = find_grade(entry.parts.grade)[1]
     assert _opamp_mpns(mpns) == {grade.quad_mpn}, (entry.name, _opamp_mpns(mpns))
-    elsewhere = {}
-    if document is not None:
-        assert document["parts"]["opamp_grade"] == entry.parts.grade
-        assert document["parts"]["resistor_family"] == entry.parts.resistors
-        elsewhere = {
-            e["resistor"]: e["family"] for e in document["parts"].get("ordered_elsewhere", [])
-        }
+    assert document["parts"]["opamp_grade"] == entry.parts.grade
+    assert document["parts"]["resistor_family"] == entry.parts.resistors
+    parts = document["parts"]
+    elsewhere = {e["resistor"]: e["family"] for e in parts.get("ordered_elsewhere", [])}
+    precise = set()  # a resistor alone, or the larger part of a series pair (hardware.md)
+    for stage in document["stages"]:
+        groups = [s for s in stage["inputs"] if not s.get("t_network")] + stage["feedback"]
+        for group in (g["resistors"] for g in groups):
+            precise.add(max(group, key=lambda d: spice[d]))
     for designator, ohm in spice.items():
-        if designator.startswith("R"):
+        if designator in precise:  # the gain-setting parts: the chosen family's
             family = RESISTORS[elsewhere.get(designator, entry.parts.resistors)]
             assert mpns[designator] == family.mpn(ohm), (entry.name, designator)
+        elif designator.startswith("R"):  # series, isolation: a listed part of its value
+            assert mpns[designator] in {f.mpn(ohm) for f in RESISTORS.values()}, designator
     assert title[0] == f"spec sha256 {expected_hash}", (entry.name, title)
     assert f"op-amp {entry.parts.grade} ({entry.parts.opamp})" in title[1], title
     assert f"resistors {entry.parts.resistors}" in title[1], title
@@ -191,11 +198,12 @@ def test_the_documented_board_is_one_design_with_the_chosen_parts() -> None:
     bom = _bom((kicad / "bom.csv").read_text(encoding="utf-8"))
     sheet = kicad / f"{DOC_STRUCTURE}.kicad_sch"
     net = kicad / f"{DOC_STRUCTURE}.net"
-    spice_text = build_netlist(doc_build())
-    spice = _check_one_design(spice_text, net, bom, sheet)
+    documented = doc_build()  # what `build fully-coupled --board` writes as .cir, circuit.json
+    document = json.loads(circuit_json(documented))
+    spice = _check_one_design(build_netlist(documented), net, bom, sheet, document)
     mpns = {d: mpn for d, (_, mpn) in bom.items()}
     assert mpns == {d: f.get("MPN", "") for d, f in _net_fields(net).items()}
     spec = builtin(DOC_STRUCTURE)
     expected = request_sha256(spec, entry.parts.options(build_defaults(spec, board=True)[0]))
     for title in (_title_comments(net), _title_comments(sheet)):
-        _check_parts_of_record(entry, mpns, title, expected, None, spice)
+        _check_parts_of_record(entry, mpns, title, expected, document, spice)
