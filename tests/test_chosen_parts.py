@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -132,3 +133,24 @@ def test_a_forced_grade_of_another_family_than_opamp_is_refused(
     assert main([*argv, "--grade", "OPA4277UA"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "OPA4277UA is a opa2277 part, not tl07x" in err
+
+
+def test_a_record_entry_applies_to_its_request_and_study_only() -> None:
+    _, study = build_defaults(builtin("one-dof"))
+    record = parts_record()
+    entry = record.entry("one-dof")
+    assert record.lookup(entry.request_sha256, study) == entry
+    assert record.lookup(entry.request_sha256, replace(study, seed=1)) is None
+    assert record.lookup(entry.request_sha256, replace(study, temperature_c=(-40, 85))) is None
+    assert record.lookup(entry.request_sha256, replace(study, jobs=1)) == entry  # how, not what
+    assert PartsRecord.from_json(record.to_json()) == record
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["{", "[]", '{"entries": [{"name": "x"}]}', '{"entries": [{"name": "x", "opamp": "nope"}]}'],
+)
+def test_a_broken_record_is_one_line(text: str) -> None:
+    with pytest.raises(CircuitError, match="is not a parts record") as raised:
+        PartsRecord.from_json(text, "parts_chosen.json")
+    assert "\n" not in str(raised.value)

@@ -4,9 +4,9 @@
 the drawings, BOM and KiCad files come from ``hardware.schematic.drawing_files`` on the same
 build's board; ``bringup_file`` the bring-up vectors of a board (``build --board``).
 
-The committed examples are built with the parts ``build``'s part choice picks: ``record_parts``
-runs it for every ``RECORDED`` target (``scripts/update_generated.py`` writes the record), and
-``shipped_netlists`` and ``doc_build`` build with the recorded parts.
+The committed examples are built with the parts ``build``'s part choice picks:
+``record_parts`` runs it for every ``recorded_targets`` entry (``scripts/update_generated.py``
+writes the record), and ``shipped_netlists`` and ``doc_build`` build with the recorded parts.
 """
 
 from __future__ import annotations

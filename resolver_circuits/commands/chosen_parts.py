@@ -55,7 +55,7 @@ def build_defaults(spec: Spec, board: bool = False) -> tuple[CircuitOptions, Stu
 
 
 def request_sha256(spec: Spec, options: CircuitOptions) -> str:
-    """The spec hash (title block's ``spec sha256``) of a build of ``spec`` with ``options``."""
+    """The spec hash (as the title block's ``spec sha256``) of ``spec`` with ``options``."""
     return spec_hash(Request(spec.structure, spec.max_torque_nm, spec.motors, options))
 
 

@@ -1,14 +1,14 @@
-"""What the part choice picked, recorded: ``ChosenParts`` and the ``PartsRecord`` of the
-built-in specs and scenarios (``resolver_circuits/specs/parts_chosen.json``).
+"""What the part choice picked, recorded: the ``PartsRecord`` of the built-in specs, the
+documented board and the built-in scenarios (``resolver_circuits/specs/parts_chosen.json``).
 
 ``build`` chooses the op-amp grade and resistor family by a Monte Carlo (``validation.choose``)
 that takes tens of seconds. The committed examples, and ``simulate``/``replay`` of a built-in
 spec or scenario, use the parts that choice picks; ``scripts/update_generated.py`` runs it once
-per built-in and records what it picked, with the hash of the request it was asked for (the
-spec with ``build``'s options before the choice, hashed as the title block's ``spec sha256``)
-and of its study. A record entry applies to that exact request
+per target and records what it picked (``validation.picked_parts.ChosenParts``), with the hash
+of the request it was asked for (the spec with ``build``'s options before the choice, hashed as
+the title block's ``spec sha256`` is) and of its study. An entry applies to that exact request
 and study only; anything else runs the choice. ``tests/test_generated.py`` checks that every
-entry's hashes are those of today's built-ins, and a slow test reruns one-dof's choice.
+entry's hashes are those of today's targets, and a slow test reruns one-dof's choice.
 """
 
 from __future__ import annotations
