@@ -19,10 +19,7 @@ from resolver_circuits.dynamics.manipulator import dynamics_terms
 from resolver_circuits.dynamics.scenario import resolve_scenario
 from resolver_circuits.dynamics.transmission import transmission
 from resolver_circuits.validation.simulation import simulate
-from resolver_circuits.validation.simulation_files import simulation_files
 from resolver_circuits.validation.transient import circuit_for
-
-DOC_IMAGES = Path(__file__).resolve().parent.parent / "docs" / "images"
 
 pytestmark = pytest.mark.spice
 
@@ -98,11 +95,8 @@ def test_paper_scenario_tl07x_in_the_loop_agrees_within_its_error_budget() -> No
     offset = loop.with_bias.digital.theta_rad[-1] - run.theta_rad[-1]
     np.testing.assert_allclose(-offset, predicted, rtol=0.05, atol=2e-5)
     assert np.max(np.abs(offset)) > 1e-3  # a real effect: far above the digital loop's 4e-6
-    # The same run draws docs/dynamics.md's and docs/robots.md's figures (`make generated`).
-    figures = {n: d for n, d in simulation_files(result).items() if n.endswith(".svg")}
-    assert "paper-3dof-circuit-in-loop.svg" in figures
-    for name, data in sorted(figures.items()):
-        assert (DOC_IMAGES / name).read_bytes() == data, f"docs/images/{name}: make generated"
+    # docs/dynamics.md's and docs/robots.md's figures show the default circuit (the parts
+    # build chooses), not this forced TL07x one: test_generated.py checks them.
 
 
 @pytest.mark.slow

@@ -29,9 +29,12 @@ def test_no_stray_files_in_netlists() -> None:
 @pytest.mark.slow
 @pytest.mark.spice
 def test_dynamics_figures_in_docs_are_current(tmp_path: Path) -> None:
+    """docs/dynamics.md's and docs/robots.md's paper-3dof figures: `simulate paper-3dof
+    --circuit-in-loop` with its default circuit (the parts build chooses)."""
     from resolver_circuits.cli import main
 
-    assert main(["simulate", "paper-3dof", "-o", str(tmp_path)]) == 0
+    assert main(["simulate", "paper-3dof", "-o", str(tmp_path), "--circuit-in-loop"]) == 0
+    assert (tmp_path / "paper-3dof-circuit-in-loop.svg").is_file()
     for svg in sorted(tmp_path.glob("*.svg")):
         committed = ROOT / "docs" / "images" / svg.name
         assert committed.read_bytes() == svg.read_bytes(), f"{svg.name} is stale: make generated"
