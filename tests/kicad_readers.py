@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import TypeAlias
 
 from kiutils.schematic import Schematic
 
@@ -192,15 +194,94 @@ def schematic_symbols(path: Path) -> list[tuple[str, str, str, str, int]]:
     return out
 
 
-_COMP = re.compile(
-    r'\(comp\s+\(ref "([^"]*)"\)\s+\(value "([^"]*)"\)(.*?)(?=\(comp\s|\(libparts|\Z)', re.S
-)
-_FIELD = re.compile(r'\(field \(name "([^"]*)"\) "([^"]*)"\)')
+_TOKEN = re.compile(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()"]+')
+SExpr: TypeAlias = str | list["SExpr"]
+
+
+def sexpr(text: str) -> SExpr:
+    """The first S-expression of ``text`` as nested lists of atoms (quoted strings unquoted):
+    a generic reader of KiCad's file syntax, nothing in it knows a netlist."""
+    stack: list[list[SExpr]] = [[]]
+    for token in _TOKEN.findall(text):
+        if token == "(":
+            stack.append([])
+        elif token == ")":
+            done = stack.pop()
+            stack[-1].append(done)
+        else:
+            atom = token[1:-1].replace('\\"', '"') if token.startswith('"') else token
+            stack[-1].append(atom)
+    return stack[0][0]
+
+
+def _children(node: SExpr, head: str) -> list[list[SExpr]]:
+    return [c for c in node if isinstance(c, list) and c and c[0] == head]
+
+
+def _atom(node: SExpr, head: str) -> str:
+    (child,) = _children(node, head)
+    value = child[1]
+    assert isinstance(value, str)
+    return value
+
+
+@dataclass(frozen=True)
+class NetlistPart:
+    ref: str
+    value: str
+    fields: dict[str, str]  # Manufacturer, MPN, ...
+
+
+@dataclass(frozen=True)
+class NetlistNet:
+    code: str
+    name: str
+    pins: tuple[tuple[str, str], ...]  # (ref, pin number)
+
+
+@dataclass(frozen=True)
+class KicadNetlist:
+    parts: tuple[NetlistPart, ...]
+    nets: tuple[NetlistNet, ...]
+
+
+def _fields(component: SExpr) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for block in _children(component, "fields"):
+        for field in _children(block, "field"):
+            value = field[2] if len(field) > 2 else ""
+            assert isinstance(value, str)
+            out[_atom(field, "name")] = value
+    return out
+
+
+def read_kicad_netlist(text: str) -> KicadNetlist:
+    """Components (reference, value) and nets (code, name, pins) of a KiCad ``.net``, read
+    with ``sexpr``. kinparse reads the same in seconds per file (pyparsing), which a test
+    that reads hundreds of boards cannot afford; ``tests/test_kicad.py`` checks that the two
+    agree on a built-in."""
+    root = sexpr(text)
+    (components,) = _children(root, "components")
+    (nets,) = _children(root, "nets")
+    parts = tuple(
+        NetlistPart(_atom(c, "ref"), _atom(c, "value"), _fields(c))
+        for c in _children(components, "comp")
+    )
+    return KicadNetlist(
+        parts,
+        tuple(
+            NetlistNet(
+                _atom(n, "code"),
+                _atom(n, "name"),
+                tuple((_atom(p, "ref"), _atom(p, "pin")) for p in _children(n, "node")),
+            )
+            for n in _children(nets, "net")
+        ),
+    )
 
 
 def netlist_components(path: Path) -> dict[str, tuple[str, dict[str, str]]]:
     """reference -> (value, fields such as Manufacturer and MPN) of every component of a KiCad
-    netlist (``.net``), read with two regular expressions: kinparse reads the same in seconds
-    per file, which the fast tests cannot afford (tests/test_one_design.py compares the two)."""
-    text = path.read_text(encoding="utf-8")
-    return {ref: (value, dict(_FIELD.findall(body))) for ref, value, body in _COMP.findall(text)}
+    netlist (``.net``), by ``read_kicad_netlist``."""
+    parts = read_kicad_netlist(path.read_text(encoding="utf-8")).parts
+    return {p.ref: (p.value, p.fields) for p in parts}

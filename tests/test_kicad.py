@@ -1,7 +1,7 @@
-"""KiCad outputs: the netlist parsed back with kinparse equals the SPICE netlist, every
-symbol, footprint and pad named exists in KiCad's installed libraries, the schematic's nets
-(worked out from its wires, labels and pins) are the model's, and the files are
-deterministic."""
+"""KiCad outputs: the netlist read back (by an S-expression reader checked against
+kinparse) equals the SPICE netlist, every symbol, footprint and pad named exists in KiCad's
+installed libraries, the schematic's nets (worked out from its wires, labels and pins) are the
+model's, and the files are deterministic."""
 
 from __future__ import annotations
 
@@ -31,6 +31,7 @@ from tests.kicad_readers import (
     footprint_pads,
     official_pins,
     partition,
+    read_kicad_netlist,
     schematic_nets,
     schematic_symbols,
     spice_elements,
@@ -100,7 +101,7 @@ def _check_against_spice(circuit: Circuit, board: Board, tmp_path: Path) -> None
     # pcbnew's NETLIST_READER::GuessNetlistFileType matches "[ ]*\(export[ ]+" line by line
     assert re.match(r" *\(export +\(version \"E\"\)\n", text)
     path.write_text(text, encoding="utf-8")
-    parsed = parse_netlist(str(path))
+    parsed = read_kicad_netlist(path.read_text(encoding="utf-8"))
     values, spice = _spice_pins(circuit)
     kicad = {(p.ref, p.value) for p in parsed.parts}
     assert {ref for ref, _ in kicad} == {k[0] for k in spice}
@@ -110,7 +111,7 @@ def _check_against_spice(circuit: Circuit, board: Board, tmp_path: Path) -> None
             assert math.isclose(_number(value), expected, rel_tol=5e-3), (ref, value, expected)
         elif expected is not None:
             assert expected == "d1n4148" and value == "1N4148W"
-    kicad_nets = {n.name: {(p.ref, p.num) for p in n.pins} for n in parsed.nets}
+    kicad_nets = {n.name: set(n.pins) for n in parsed.nets}
     expected_nets = {net_name(net): pins for net, pins in _groups(spice).items()}
     assert kicad_nets == expected_nets
     codes = sorted(int(n.code) for n in parsed.nets)
@@ -219,6 +220,22 @@ def test_random_structures_in_kicad(structure: object) -> None:
         _check_against_spice(plain.circuit, plain, Path(folder))
         _check_library(extras)
         _check_schematic(extras, Path(folder))
+
+
+@pytest.mark.slow
+def test_the_netlist_reader_reads_what_kinparse_reads() -> None:
+    """``read_kicad_netlist`` (a generic S-expression reader) against kinparse, on the
+    committed fully-coupled netlist: the same parts, values, fields, nets, codes and pins."""
+    path = Path(__file__).resolve().parent.parent / "netlists" / "fully-coupled.net"
+    ours = read_kicad_netlist(path.read_text(encoding="utf-8"))
+    theirs = parse_netlist(str(path))
+    assert {p.ref: (p.value, p.fields) for p in ours.parts} == {
+        p.ref: (p.value, {str(f.name): str(f.value) for f in p.fields}) for p in theirs.parts
+    }
+    assert len(ours.parts) == len(theirs.parts) > 50
+    assert {(n.code, n.name, frozenset(n.pins)) for n in ours.nets} == {
+        (n.code, n.name, frozenset((p.ref, p.num) for p in n.pins)) for n in theirs.nets
+    }
 
 
 @pytest.mark.parametrize(
