@@ -31,6 +31,9 @@ from resolver_circuits.dynamics import (
 from resolver_circuits.dynamics.control import null_vector
 from resolver_circuits.errors import SpecError
 
+# its module fixture is costly: every test of this file runs on one xdist worker (loadgroup)
+pytestmark = pytest.mark.xdist_group("test_dynamics")
+
 FULLY_COUPLED = np.array([[-1, -1, 1, 1], [1, -1, -1, 1], [-1, 1, -1, 1]], dtype=float)
 RNG_SEED = 20240601
 

@@ -25,6 +25,9 @@ from resolver_circuits.hardware.pcb.placement import Placed, place
 from resolver_circuits.hardware.physical import physical_parts, power_pins
 from tests.test_kicad import _groups, _spice_pins
 
+# its module fixture is costly: every test of this file runs on one xdist worker (loadgroup)
+pytestmark = pytest.mark.xdist_group("test_pcb")
+
 DECOUPLING_MM = 3.0
 
 

@@ -23,7 +23,8 @@ from resolver_circuits.spice.runner import NgspiceSession
 from resolver_circuits.validation.loop_figures import plot_transient_errors
 from resolver_circuits.validation.transient import check_transient, circuit_for
 
-pytestmark = pytest.mark.spice
+# its module fixture is costly: every test of this file runs on one xdist worker (loadgroup)
+pytestmark = [pytest.mark.spice, pytest.mark.xdist_group("test_transient_check")]
 
 SPEC = builtin("fully-coupled")
 
