@@ -35,6 +35,7 @@ __all__ = [
     "Job",
     "JobResult",
     "NgspiceSession",
+    "SweepBoards",
     "await_ready",
     "crash_error",
 ]
@@ -80,6 +81,20 @@ class JobResult:
     failure: str | None = None
     loaded: bool = True
     log: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class SweepBoards:
+    """Many boards of one testbench (``spice.sweeps``): the first board's testbench is
+    loaded once; board k runs its ``alters[k]`` (``alter`` commands, none for the first),
+    then ``command``; each board answers with its own ``JobResult`` (``vectors`` and
+    ``PEAK``), in order.
+    """
+
+    circuit: str
+    alters: tuple[tuple[str, ...], ...]
+    command: str
+    vectors: tuple[str, ...]
 
 
 def _child_env() -> dict[str, str]:
@@ -247,7 +262,15 @@ class NgspiceSession:
             SimulationError: a worker could not start, crashed, or a job took longer than
                 ``timeout_s``; the busy workers are killed and replaced on the next call.
         """
-        results: dict[int, JobResult] = {}
+        return self._dispatch(jobs)
+
+    def run_sweeps(self, sweeps: Sequence[SweepBoards]) -> list[list[JobResult]]:
+        """Run board sweeps on the workers, in parallel (as ``run``): one list of board
+        results per message, in order."""
+        return self._dispatch(sweeps)
+
+    def _dispatch(self, jobs: Sequence[Any]) -> list[Any]:
+        results: dict[int, Any] = {}
         pending = list(range(len(jobs)))[::-1]
         busy: dict[int, tuple[int, float]] = {}  # id(worker) -> (job index, deadline)
         self._fill()
@@ -266,13 +289,13 @@ class NgspiceSession:
             raise
         return [results[i] for i in range(len(jobs))]
 
-    def _send(self, worker: _Worker, job: Job) -> None:
+    def _send(self, worker: _Worker, job: Job | SweepBoards) -> None:
         try:
             worker.requests.send(job)
         except OSError:  # the pipe broke: the worker died between jobs
             raise crash_error(worker) from None
 
-    def _collect(self, busy: dict[int, tuple[int, float]], results: dict[int, JobResult]) -> None:
+    def _collect(self, busy: dict[int, tuple[int, float]], results: dict[int, Any]) -> None:
         """Wait for the next finished jobs, a crash or a timeout among the busy workers."""
         active = [w for w in self._workers if id(w) in busy]
         deadline = min(busy[id(w)][1] for w in active)

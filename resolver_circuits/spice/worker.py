@@ -23,7 +23,8 @@ import numpy.typing as npt
 
 from resolver_circuits.spice.lockstep import LockstepClose, LockstepOpen
 from resolver_circuits.spice.lockstep_worker import serve_lockstep
-from resolver_circuits.spice.session import PEAK, Job, JobResult
+from resolver_circuits.spice.session import PEAK, Job, JobResult, SweepBoards
+from resolver_circuits.spice.sweep_worker import serve_sweeps
 
 __all__ = ["find_library", "main", "serve"]
 
@@ -136,6 +137,13 @@ def _fetch(engine: Any, names: tuple[str, ...], peak: bool) -> dict[str, npt.NDA
     return vectors
 
 
+def _sweeps(engine: Any, job: SweepBoards) -> list[JobResult]:
+    try:
+        return serve_sweeps(engine, job, _first_failure, _fetch)
+    except (NameError, ValueError, OSError, KeyError) as exc:
+        return [JobResult(failure=_one_line(exc), loaded=False) for _ in job.alters]
+
+
 def _one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}".splitlines()[0]
 
@@ -174,6 +182,9 @@ def serve(requests: Connection, replies: Connection) -> None:
             continue
         if isinstance(job, LockstepOpen):
             serve_lockstep(engine, job, requests, replies, _first_failure)
+            continue
+        if isinstance(job, SweepBoards):
+            replies.send(_sweeps(engine, job))
             continue
         try:
             result = _run_job(engine, job)

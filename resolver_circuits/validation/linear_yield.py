@@ -33,8 +33,9 @@ from resolver_circuits.validation.linear_mc import (
     board_draws,
     linear_monte_carlo,
 )
-from resolver_circuits.validation.montecarlo import Bench, FloatArray, MonteCarlo, board_errors
+from resolver_circuits.validation.montecarlo import Bench, FloatArray, MonteCarlo
 from resolver_circuits.validation.sensitivity import Sensitivities
+from resolver_circuits.validation.swept_boards import swept_board_errors
 from resolver_circuits.validation.yield_bound import YIELD_GOAL, yield_lower_bound
 
 CONFIRM_WORST = 100
@@ -139,7 +140,7 @@ def confirm(
     picked = rng.permutation(rest)[:CONFIRM_RANDOM]
     indices = [int(k) for k in (*worst, *np.sort(picked))]
     temperature_c, values = board_draws(bench.params, bench.setup, linear.seed, indices)
-    errors = board_errors(
+    errors = swept_board_errors(
         bench, list(zip(values, temperature_c.tolist(), strict=True)), jobs, scheduler
     )
     ngspice = np.array(

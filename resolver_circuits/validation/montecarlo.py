@@ -81,20 +81,23 @@ class Bench:
     ) -> FloatArray:
         """Signed error of every tendon output at every point, % FS (N, tendons); NaN rows
         where ngspice did not converge."""
-        iface = self.circuit.interface
         out = operating_points(
             self.netlist(values, temperature_c),
-            iface,
+            self.circuit.interface,
             self.inputs_v,
             session=session,
             chunk_size=len(self.reference_n),
             allow_nonconvergence=True,
             fixture=self.fixture,
         )
+        return self.errors_of(out)
+
+    def errors_of(self, out: Mapping[str, FloatArray]) -> FloatArray:
+        """Signed errors (N, tendons), % FS, of output pin -> voltages at the points."""
         return np.column_stack(
             [
                 p.error_pct_fs(out[p.name], self.reference_n[:, k])
-                for k, p in enumerate(iface.force_pins)
+                for k, p in enumerate(self.circuit.interface.force_pins)
             ]
         )
 
