@@ -13,9 +13,11 @@ from resolver_circuits.parts.opamps import find_grade
 from resolver_circuits.spec import builtin
 from resolver_circuits.validation.draws import BoardSetup, Distribution, draw_values
 from resolver_circuits.validation.linear_mc import (
+    FIRST_CHUNK_BOARDS,
     LinearModel,
     SharedWork,
     board_draws,
+    chunk_plan,
     linear_monte_carlo,
     values_key,
 )
@@ -23,7 +25,9 @@ from resolver_circuits.validation.linear_yield import confirm
 from resolver_circuits.validation.montecarlo import Bench, bench_of, board_errors
 from resolver_circuits.validation.sensitivity import Sensitivities, worst_case
 from resolver_circuits.validation.yield_bound import (
+    FUTILITY,
     allowed_failures,
+    pass_chance,
     yield_lower_bound,
     yield_upper_bound,
 )
@@ -97,7 +101,27 @@ def test_a_hopeless_candidate_stops_after_its_first_chunk() -> None:
     bench = _bench("TL074BC")
     model = LinearModel.of(_synthetic(bench))
     mc = linear_monte_carlo(model, bench, 100_000, 0, goal_pct_fs=1e-3, stop_early=True)
-    assert mc.stopped_early and mc.draws == 2_000 and mc.yield_fraction < 0.5
+    assert mc.stopped_early and mc.draws == FIRST_CHUNK_BOARDS and mc.yield_fraction < 0.5
+
+
+def test_chunks_start_small_and_double_up_to_the_chunk_size() -> None:
+    plan = chunk_plan(10_000, 2_000)
+    assert plan[:5] == [(0, 250), (250, 500), (750, 1_000), (1_750, 2_000), (3_750, 2_000)]
+    assert plan[-1] == (9_750, 250)  # the last chunk is cut at the count
+    assert chunk_plan(100, 40) == [(0, 40), (40, 40), (80, 20)]
+
+
+def test_a_run_stops_only_once_a_full_run_would_fail() -> None:
+    allowed = allowed_failures(100_000)
+    assert pass_chance(allowed + 1, 5_000, 100_000, allowed) == 0.0  # already out of reach
+    assert pass_chance(allowed, 100_000, 100_000, allowed) == 1.0  # a full run, within
+    # 1.25% failing over 20,000 boards: a full run would fail; 0.8% would pass
+    assert pass_chance(250, 20_000, 100_000, allowed) < FUTILITY < pass_chance(
+        160, 20_000, 100_000, allowed
+    )
+    # the 95% upper bound on the yield below 99% already means a chance below 2.5%
+    assert yield_upper_bound(40_000 - 440, 40_000) < 0.99
+    assert pass_chance(440, 40_000, 100_000, allowed) < FUTILITY
 
 
 def test_candidates_share_sensitivities_exactly_when_their_values_agree() -> None:

@@ -49,14 +49,11 @@ from resolver_circuits.validation.draws import (
 from resolver_circuits.validation.montecarlo import Bench, FloatArray, MonteCarlo
 from resolver_circuits.validation.parallel import parallel_map
 from resolver_circuits.validation.sensitivity import Sensitivities, measured_sensitivities
-from resolver_circuits.validation.yield_bound import (
-    YIELD_GOAL,
-    allowed_failures,
-    yield_upper_bound,
-)
+from resolver_circuits.validation.yield_bound import FUTILITY, allowed_failures, pass_chance
 
 LINEAR_BOARDS = 100_000
 CHUNK_BOARDS = 2_000
+FIRST_CHUNK_BOARDS = 250
 CHUNK_ERRORS = 4_000_000
 DRAW_CACHE_BYTES = 256 * 2**20
 
@@ -180,6 +177,17 @@ def chunk_boards(model: LinearModel) -> int:
     return max(1, min(CHUNK_BOARDS, CHUNK_ERRORS // columns))
 
 
+def chunk_plan(boards: int, size: int) -> list[tuple[int, int]]:
+    """The chunks (first board, count): ``FIRST_CHUNK_BOARDS`` (at most ``size``), doubling up
+    to ``size``; a candidate far from the goal is decided by its first few hundred boards."""
+    plan, start, count = [], 0, max(1, min(FIRST_CHUNK_BOARDS, size))
+    while start < boards:
+        plan.append((start, min(count, boards - start)))
+        start += count
+        count = min(2 * count, size)
+    return plan
+
+
 def _chunks(
     model: LinearModel,
     bench: Bench,
@@ -188,10 +196,9 @@ def _chunks(
     scheduler: str | None,
     cache: DrawCache | None,
 ) -> Iterator[tuple[FloatArray, FloatArray]]:
-    size = chunk_boards(model)
     tasks = [
-        (model, bench.params, bench.setup, seed, a, min(size, boards - a))
-        for a in range(0, boards, size)
+        (model, bench.params, bench.setup, seed, a, count)
+        for a, count in chunk_plan(boards, chunk_boards(model))
     ]
     if scheduler is None:
         return (score_chunk(*task, cache=cache) for task in tasks)
@@ -216,9 +223,10 @@ def linear_monte_carlo(
         bench: the parameters and setup the boards are drawn from.
         boards: number of boards (>= 1); seed: root of the per-board seeds.
         goal_pct_fs: the error goal a board must meet.
-        stop_early: stop once more boards failed than the yield bound allows over ``boards``,
-            or once the 95% upper bound on the yield so far is below 99% (a full run would
-            then pass with a chance below 2.5%).
+        stop_early: stop once a full run would fail: more boards failed than the yield bound
+            allows over ``boards``, or a full run would keep within that with a chance below
+            ``FUTILITY`` even at the 95% upper bound of the yield so far
+            (``yield_bound.pass_chance``).
         scheduler: a Dask scheduler address (one task per chunk); None runs here.
         cache: unit draws shared with other candidates (local runs only).
     """
@@ -231,8 +239,7 @@ def linear_monte_carlo(
         temperatures.append(chunk_temperatures)
         failed += int(np.sum(~(chunk_scores <= goal_pct_fs)))
         drawn += len(chunk_scores)
-        hopeless = yield_upper_bound(drawn - failed, drawn) < YIELD_GOAL
-        if stop_early and (failed > allowed or hopeless):
+        if stop_early and pass_chance(failed, drawn, boards, allowed) < FUTILITY:
             break
     return MonteCarlo(
         bench.setup.label,

@@ -8,12 +8,13 @@ A part choice passes when that bound is at least the yield goal (99%).
 
 from __future__ import annotations
 
-from scipy.stats import beta
+from scipy.stats import beta, binom
 
 from resolver_circuits.errors import InputError
 
 CONFIDENCE = 0.95
 YIELD_GOAL = 0.99
+FUTILITY = 0.025
 
 
 def yield_lower_bound(passed: int, boards: int, confidence: float = CONFIDENCE) -> float:
@@ -54,3 +55,20 @@ def allowed_failures(boards: int, goal: float = YIELD_GOAL, confidence: float = 
         else:
             high = mid
     return low
+
+
+def pass_chance(
+    failed: int, drawn: int, planned: int, allowed: int, confidence: float = CONFIDENCE
+) -> float:
+    """The chance that a full run of ``planned`` boards still ends with at most ``allowed``
+    failures, ``failed`` of the first ``drawn`` having failed, if the yield were as high as
+    the upper confidence bound of those boards allows: the most favourable yield they leave
+    plausible. A run whose chance is below ``FUTILITY`` can stop: it would fail (the upper
+    bound below 99% on its own gives a chance below 2.5% over 100,000 boards)."""
+    remaining = planned - drawn
+    if failed > allowed:
+        return 0.0
+    if remaining <= 0:
+        return 1.0
+    failure_rate = 1.0 - yield_upper_bound(drawn - failed, drawn, confidence)
+    return float(binom.cdf(allowed - failed, remaining, failure_rate))
