@@ -116,8 +116,10 @@ def test_a_run_stops_only_once_a_full_run_would_fail() -> None:
     assert pass_chance(allowed + 1, 5_000, 100_000, allowed) == 0.0  # already out of reach
     assert pass_chance(allowed, 100_000, 100_000, allowed) == 1.0  # a full run, within
     # 1.25% failing over 20,000 boards: a full run would fail; 0.8% would pass
-    assert pass_chance(250, 20_000, 100_000, allowed) < FUTILITY < pass_chance(
-        160, 20_000, 100_000, allowed
+    assert (
+        pass_chance(250, 20_000, 100_000, allowed)
+        < FUTILITY
+        < pass_chance(160, 20_000, 100_000, allowed)
     )
     # the 95% upper bound on the yield below 99% already means a chance below 2.5%
     assert yield_upper_bound(40_000 - 440, 40_000) < 0.99

@@ -217,6 +217,12 @@ class NgspiceSession:
         self._timeout_s = timeout_s
         self._max_jobs = max_jobs_per_worker
         self._workers: list[_Worker] = []
+        self._launched: list[_Worker] = []  # started by ``launch``, not yet waited for
+
+    @property
+    def workers(self) -> int:
+        """How many worker processes the session keeps."""
+        return self._size
 
     def __enter__(self) -> NgspiceSession:
         return self
@@ -231,8 +237,16 @@ class NgspiceSession:
 
     def close(self) -> None:
         """Stop every worker process."""
+        while self._launched:
+            self._launched.pop().kill()
         while self._workers:
             self._workers.pop().stop()
+
+    def launch(self) -> None:
+        """Start the missing workers now, without waiting for them to load ngspice (the
+        first ``run`` waits): their start overlaps the caller's own work."""
+        missing = self._size - len(self._workers) - len(self._launched)
+        self._launched += [_Worker.start() for _ in range(max(0, missing))]
 
     def _start(self, count: int) -> None:
         """Start ``count`` workers in parallel and wait until each has loaded ngspice."""
@@ -248,6 +262,15 @@ class NgspiceSession:
         self._workers += started
 
     def _fill(self) -> None:
+        launched, self._launched = self._launched, []
+        try:
+            for worker in launched:
+                await_ready(worker)
+        except BaseException:
+            for worker in launched:
+                worker.kill()
+            raise
+        self._workers += launched
         for worker in [w for w in self._workers if w.jobs_done >= self._max_jobs]:
             self._workers.remove(worker)
             worker.stop()

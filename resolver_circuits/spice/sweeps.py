@@ -12,8 +12,8 @@ Every board keeps the checks of ``operating_points`` (the applied inputs, the bo
 net); a board whose sweep stopped early or that has a point without a solution is returned as
 ``None``, and the caller solves it alone with ``operating_points`` (its retries with ``op``).
 A netlist outside the flattened subset, or boards that differ in more than those values, give
-``None`` for every board (the caller then solves each alone). Measured in docs/performance.md (issue 19): one-dof's board at 500 points
-takes about 100 ms loaded afresh, about 45 ms altered.
+``None`` for every board (the caller then solves each alone). Measured (docs/performance.md,
+issue 19): one-dof's board at 500 points takes about 100 ms loaded afresh, 45 ms altered.
 """
 
 from __future__ import annotations
@@ -62,8 +62,12 @@ def board_alters(before: Flat, after: Flat) -> tuple[str, ...] | None:
 
 
 def _messages(
-    netlists: Sequence[str], flats: Sequence[Flat], iface: Interface, values: FloatArray,
-    fixture: Fixture, size: int,
+    netlists: Sequence[str],
+    flats: Sequence[Flat],
+    iface: Interface,
+    values: FloatArray,
+    fixture: Fixture,
+    size: int,
 ) -> list[SweepBoards] | None:
     """The boards cut into messages of at most ``size``; None when some board cannot be
     reached from the one before it by ``alter``."""
@@ -81,7 +85,10 @@ def _messages(
 
 
 def _board(
-    result: JobResult, iface: Interface, values: FloatArray, fixture: Fixture,
+    result: JobResult,
+    iface: Interface,
+    values: FloatArray,
+    fixture: Fixture,
     order: npt.NDArray[np.intp],
 ) -> dict[str, FloatArray] | None:
     if not result.loaded:

@@ -30,8 +30,15 @@ from resolver_circuits.validation.crossings import ZeroCrossings, zero_crossings
 from resolver_circuits.validation.draws import BoardSetup, Distribution
 from resolver_circuits.validation.driver_view import DRIVER_BANDWIDTH_HZ
 from resolver_circuits.validation.linear_mc import LINEAR_BOARDS, SharedWork
-from resolver_circuits.validation.linear_yield import LinearEvidence, YieldMethod, linear_yield
+from resolver_circuits.validation.linear_yield import (
+    CONFIRM_RANDOM,
+    CONFIRM_WORST,
+    LinearEvidence,
+    YieldMethod,
+    linear_yield,
+)
 from resolver_circuits.validation.montecarlo import Bench, MonteCarlo, bench_of, monte_carlo
+from resolver_circuits.validation.parallel import local_workers
 
 
 @dataclass(frozen=True, slots=True)
@@ -166,7 +173,37 @@ def choose_parts(
     resistors: str | None = None,
     report: Callable[[str], None] | None = None,
 ) -> Choice:
-    """Try the candidates cheapest first; stop at the first whose yield is >= 99%."""
+    """Try the candidates cheapest first; stop at the first whose yield is >= 99%.
+
+    One ngspice session (``study.jobs`` workers, started at once so that their start overlaps
+    the builds) runs the confirmations and the zero crossings."""
+    confirms_here = study.yield_method is YieldMethod.LINEAR and study.scheduler is None
+    workers = local_workers(study.jobs, CONFIRM_WORST + CONFIRM_RANDOM) if confirms_here else 1
+    with NgspiceSession(workers=workers, timeout_s=600.0) as session:
+        if confirms_here:
+            session.launch()
+        shared = SharedWork(study.jobs, study.scheduler, session=session)
+        only = (opamp, grade, resistors)
+        trials = _trials(spec, study, tree, options, shared, session, only, report)
+        best = Choice(tuple(trials)).best
+        if best.crossings is None:  # the dynamics of the part found, for the report
+            checked = replace(best, crossings=_crossings(best.build, study, session))
+            trials = [checked if t is best else t for t in trials]
+    return Choice(tuple(trials))
+
+
+def _trials(
+    spec: Spec,
+    study: Study,
+    tree: str | None,
+    options: CircuitOptions | None,
+    shared: SharedWork,
+    session: NgspiceSession,
+    only: tuple[str | None, str | None, str | None],
+    report: Callable[[str], None] | None,
+) -> list[Trial]:
+    """The trials, cheapest first, up to the first that passes."""
+    opamp, grade, resistors = only
     base = options or spec.circuit
     first = build(spec, tree=tree, options=base)
     summary = first.circuit.summary
@@ -177,11 +214,10 @@ def choose_parts(
     dynamics: dict[str, ZeroCrossings | None] = {}
     required = study.require_dynamics
     built: dict[tuple[str, float, str], Build] = {}
-    shared = SharedWork(study.jobs, study.scheduler)
     for candidate in listed:
         result = _build(spec, tree, candidate.options(base), built)
         if required and candidate.opamp not in dynamics:
-            dynamics[candidate.opamp] = _crossings(result, study)
+            dynamics[candidate.opamp] = _crossings(result, study, session)
         crossings = dynamics.get(candidate.opamp)
         if crossings is not None and not crossings.passed:
             trials.append(Trial(candidate, result, crossings, None, required))
@@ -201,11 +237,7 @@ def choose_parts(
             report(_line(trial))
         if trial.passed:
             break
-    best = Choice(tuple(trials)).best
-    if best.crossings is None:  # the dynamics of the part found, for the report
-        checked = replace(best, crossings=_crossings(best.build, study))
-        trials = [checked if t is best else t for t in trials]
-    return Choice(tuple(trials))
+    return trials
 
 
 def _build(
@@ -286,14 +318,13 @@ def _line(trial: Trial) -> str:
     return f"{line}, {state}"
 
 
-def _crossings(result: Build, study: Study) -> ZeroCrossings | None:
+def _crossings(result: Build, study: Study, session: NgspiceSession) -> ZeroCrossings | None:
     if study.bandwidth_hz <= 0:
         return None
-    with NgspiceSession(workers=1, timeout_s=600.0) as session:
-        return zero_crossings(
-            result,
-            study.bandwidth_hz,
-            result.circuit.options.error_goal_pct_fs,
-            session,
-            study.driver_bandwidth_hz,
-        )
+    return zero_crossings(
+        result,
+        study.bandwidth_hz,
+        result.circuit.options.error_goal_pct_fs,
+        session,
+        study.driver_bandwidth_hz,
+    )

@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from resolver_circuits.spice.flat import UnsupportedNetlist
+from resolver_circuits.spice.session import NgspiceSession
 from resolver_circuits.validation.board_streams import uniform_doubles
 from resolver_circuits.validation.conduction import (
     ConductionModel,
@@ -303,6 +304,7 @@ class SharedWork:
         jobs, scheduler: how the ngspice boards run (``montecarlo.board_errors``).
         found: key -> the bench models found so far; ngspice_boards: boards run for them.
         draws: the unit draws of the boards scored so far.
+        session: an open ngspice session the confirmations run in (None: their own).
     """
 
     jobs: int = 2
@@ -310,6 +312,7 @@ class SharedWork:
     found: dict[str, BenchModel] = field(default_factory=dict)
     ngspice_boards: int = 0
     draws: DrawCache = field(default_factory=DrawCache)
+    session: NgspiceSession | None = None
 
     def of(self, bench: Bench) -> BenchModel:
         """The bench's model: cached, or found now."""

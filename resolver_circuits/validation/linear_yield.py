@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from resolver_circuits.spice.session import NgspiceSession
 from resolver_circuits.validation.linear_mc import (
     LINEAR_BOARDS,
     LinearModel,
@@ -130,9 +131,11 @@ def confirm(
     linear: MonteCarlo,
     jobs: int = 2,
     scheduler: str | None = None,
+    session: NgspiceSession | None = None,
 ) -> Confirmation:
     """The worst ``CONFIRM_WORST`` boards by the linear model and ``CONFIRM_RANDOM`` others
-    drawn at random (seeded by the Monte Carlo's seed), validated in ngspice."""
+    drawn at random (seeded by the Monte Carlo's seed), validated in ngspice (in ``session``
+    when given, else in their own; ``validation.swept_boards``)."""
     order = np.argsort(-linear.max_error_pct_fs, kind="stable")
     worst = order[:CONFIRM_WORST]
     rest = order[CONFIRM_WORST:]
@@ -141,7 +144,7 @@ def confirm(
     indices = [int(k) for k in (*worst, *np.sort(picked))]
     temperature_c, values = board_draws(bench.params, bench.setup, linear.seed, indices)
     errors = swept_board_errors(
-        bench, list(zip(values, temperature_c.tolist(), strict=True)), jobs, scheduler
+        bench, list(zip(values, temperature_c.tolist(), strict=True)), jobs, scheduler, session
     )
     ngspice = np.array(
         [float(np.max(np.abs(e))) if np.isfinite(e).all() else math.inf for e in errors]
@@ -178,5 +181,5 @@ def linear_yield(
     )
     if not evidence.linear_passed:
         return evidence
-    confirmation = confirm(bench, model, mc, shared.jobs, shared.scheduler)
+    confirmation = confirm(bench, model, mc, shared.jobs, shared.scheduler, shared.session)
     return replace(evidence, confirmation=confirmation)
