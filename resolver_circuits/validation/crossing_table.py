@@ -62,8 +62,9 @@ class CrossingTable:
 
     def apply(self, values: FloatArray, flat: npt.NDArray[np.float32]) -> None:
         """Replace, in boards' flat errors (B, N x T), each critical point's errors by those
-        of the pattern its values take: the one whose least margin is largest (a board with
-        no consistent pattern found gets the largest error of the point's patterns)."""
+        of the pattern its values take: the one whose least margin is largest (the first
+        such, on a tie; a board with no consistent pattern found gets the pattern of the
+        largest error at the point, the first such)."""
         count = len(values)
         cast = values.T.astype(np.float32)
         margins = self.margin_slopes_t @ cast
@@ -71,20 +72,51 @@ class CrossingTable:
         patterns, points = len(self.errors_t) // self.tendons, len(self.columns) // self.tendons
         least = np.empty((patterns, count), dtype=np.float32)
         for which, rows in self.margin_bands:
-            least[which] = margins[rows].min(axis=1)
+            least[which] = _reduced(margins, rows, np.minimum)
         errors = (self.slopes_t @ cast).reshape(patterns, self.tendons, count)
         errors += self.errors_t.reshape(patterns, self.tendons)[:, :, None]
         picked = np.empty((points, self.tendons, count), dtype=np.float32)
         for where, groups in self.point_bands:
-            candidates = least[groups]  # (Ck, k, B)
-            slot = np.argmax(candidates, axis=1)
-            lost = np.take_along_axis(candidates, slot[:, None, :], axis=1)[:, 0] < -MARGIN_TOL_V
-            if lost.any():
-                sizes = np.abs(errors[groups]).max(axis=2)  # (Ck, k, B)
-                slot = np.where(lost, np.argmax(sizes, axis=1), slot)
-            chosen = np.take_along_axis(groups, slot, axis=1)  # (Ck, B)
-            picked[where] = np.take_along_axis(errors, chosen[:, None, :], axis=0)
+            picked[where] = _picked(least, errors, groups)
         flat[:, self.columns] = picked.reshape(-1, count).T
+
+
+def _reduced(
+    rows_b: npt.NDArray[np.float32], members: npt.NDArray[np.intp], combine: np.ufunc
+) -> npt.NDArray[np.float32]:
+    """``combine`` (a ufunc such as ``np.minimum``) over each run's member rows, (runs, B):
+    one whole-row operation per member position (a reduction along a short middle axis is
+    strided, and several times slower)."""
+    out = rows_b[members[:, 0]]
+    for j in range(1, members.shape[1]):
+        combine(out, rows_b[members[:, j]], out=out)
+    return out
+
+
+def _picked(
+    least: npt.NDArray[np.float32], errors: npt.NDArray[np.float32], groups: npt.NDArray[np.intp]
+) -> npt.NDArray[np.float32]:
+    """The errors (Ck, T, B) of the pattern each board takes at each of Ck critical points
+    with k patterns each (``groups``, (Ck, k)): the first of largest least margin; where
+    that is below ``-MARGIN_TOL_V`` (no consistent pattern), the first of largest |error|."""
+    best = least[groups[:, 0]]
+    out = errors[groups[:, 0]]
+    for j in range(1, groups.shape[1]):
+        candidate = least[groups[:, j]]
+        better = candidate > best
+        np.copyto(best, candidate, where=better)
+        np.copyto(out, errors[groups[:, j]], where=better[:, None, :])
+    lost = best < -MARGIN_TOL_V
+    if lost.any():
+        size = np.abs(errors[groups[:, 0]]).max(axis=1)
+        largest = errors[groups[:, 0]]
+        for j in range(1, groups.shape[1]):
+            other = np.abs(errors[groups[:, j]]).max(axis=1)
+            bigger = other > size
+            np.copyto(size, other, where=bigger)
+            np.copyto(largest, errors[groups[:, j]], where=bigger[:, None, :])
+        np.copyto(out, largest, where=lost[:, None, :])
+    return out
 
 
 def _bands(starts: npt.NDArray[np.intp], sizes: npt.NDArray[np.intp]) -> tuple[Band, ...]:
