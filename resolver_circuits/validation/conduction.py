@@ -178,11 +178,17 @@ def _patterns(on: BoolArray) -> list[tuple[BoolArray, npt.NDArray[np.intp]]]:
 
 
 def _rows_by_pattern(rows: BoolArray) -> list[tuple[BoolArray, npt.NDArray[np.intp]]]:
-    """The distinct rows of ``rows`` and where each occurs (grouped by their packed bits)."""
-    where: dict[bytes, list[int]] = {}
-    for k, packed in enumerate(np.packbits(rows, axis=1)):
-        where.setdefault(packed.tobytes(), []).append(k)
-    return [(rows[found[0]], np.array(found, dtype=np.intp)) for found in where.values()]
+    """The distinct rows of ``rows`` and where each occurs, in the order they first occur
+    (grouped by their packed bits, as one ``numpy.unique``)."""
+    if not len(rows):
+        return []
+    packed = np.ascontiguousarray(np.packbits(rows, axis=1))
+    keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    members = np.argsort(inverse.ravel(), kind="stable")
+    bounds = np.cumsum(np.bincount(inverse.ravel(), minlength=len(first)))[:-1]
+    groups = np.split(members.astype(np.intp), bounds)
+    return [(rows[first[g]], groups[g]) for g in np.argsort(first, kind="stable")]
 
 
 def _errors(s: _Setup, sol: StateSolution, cols: np.ndarray) -> tuple[FloatArray, FloatArray]:
