@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from multiprocessing.connection import Connection, wait
 from types import TracebackType
@@ -260,6 +260,25 @@ class NgspiceSession:
                 worker.kill()
             raise
         self._workers += started
+
+    @contextlib.contextmanager
+    def lanes(self) -> Iterator[list[NgspiceSession]]:
+        """This session's workers (started now if need be) lent out as one-worker sessions,
+        one per worker, for callers that run jobs from several threads: each lane is used by
+        one thread at a time. The workers come back to this session at the end."""
+        self._fill()
+        lent = []
+        for worker in self._workers:
+            lane = NgspiceSession(1, self._timeout_s, self._max_jobs)
+            lane._workers = [worker]
+            lent.append(lane)
+        self._workers = []
+        try:
+            yield lent
+        finally:
+            for lane in lent:
+                self._workers += lane._workers
+                lane._workers = []
 
     def _fill(self) -> None:
         launched, self._launched = self._launched, []

@@ -10,13 +10,19 @@ circuit is compared with the digital resolver at every sample (``check_transient
 peak error and time above the goal, and, as a motor driver sees the outputs
 (``validation.driver_view``: its first-order bandwidth ``--driver-bandwidth-hz``, the pure delay
 taken out), the peak error and the largest glitch's area in uV s. The goal is judged on the
-driver's view: the lowest frequency at which it is missed.
+driver's view: the lowest frequency at which it is missed. The runs share the session's
+workers, one thread per worker (``NgspiceSession.lanes``); each run is a fresh ngspice job, so
+the results do not depend on how many workers there are.
 """
 
 from __future__ import annotations
 
 import math
+import queue
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
@@ -27,6 +33,8 @@ from resolver_circuits.spice.testbench import Fixture
 from resolver_circuits.validation.driver_view import DRIVER_BANDWIDTH_HZ, DriverView, driver_view
 from resolver_circuits.validation.transient import TransientCheck, check_transient
 
+T = TypeVar("T")
+R = TypeVar("R")
 FREQUENCY_FRACTIONS = (0.1, 0.3, 1.0, 3.0)
 SAMPLES_PER_PERIOD = 400
 PERIODS = 2
@@ -110,45 +118,87 @@ def zero_crossings(
         tuple(p.name for p in c.interface.force_pins),
     )
     netlist = build_netlist(result)
-    runs = []
-    for j, pin in enumerate(c.interface.torque_pins):
-        for fraction in FREQUENCY_FRACTIONS:
-            frequency = fraction * bandwidth_hz
-            for shape in SHAPES:
-                t, unit = _waveform(shape, frequency)
-                tau = np.tile(0.3 * box * np.where(np.arange(box.size) % 2, -1.0, 1.0), (len(t), 1))
-                tau[:, j] = 0.95 * box[j] * unit
-                check = check_transient(
-                    netlist,
-                    c.interface,
-                    spec,
-                    t,
-                    tau,
-                    0.2 * c.max_bias_n,
-                    resolver=result.resolver,
-                    max_step_s=float(t[1] - t[0]),
-                    session=session,
-                    fixture=fixture,
-                )
-                error = np.max(np.abs(np.column_stack(list(check.error_pct.values()))), axis=1)
-                dt = np.gradient(check.t_s)
-                above = float(np.sum(dt[error > goal_pct_fs]))
-                seen = _driver_views(result, check, goal_pct_fs, driver_bandwidth_hz)
-                worst = max(seen, key=lambda v: v.filtered_peak_pct_fs)
-                runs.append(
-                    CrossingRun(
-                        pin.name,
-                        shape,
-                        frequency,
-                        float(error.max()),
-                        above,
-                        float(t[-1]),
-                        worst.filtered_peak_pct_fs,
-                        max(v.glitch_area_uv_s for v in seen),
-                        worst.delay_s,
-                    )
-                )
+    waves = [
+        (j, pin.name, shape, fraction * bandwidth_hz)
+        for j, pin in enumerate(c.interface.torque_pins)
+        for fraction in FREQUENCY_FRACTIONS
+        for shape in SHAPES
+    ]
+
+    def run(wave: tuple[int, str, str, float], lane: NgspiceSession) -> CrossingRun:
+        j, pin, shape, frequency = wave
+        t, unit = _waveform(shape, frequency)
+        tau = np.tile(0.3 * box * np.where(np.arange(box.size) % 2, -1.0, 1.0), (len(t), 1))
+        tau[:, j] = 0.95 * box[j] * unit
+        check = check_transient(
+            netlist,
+            c.interface,
+            spec,
+            t,
+            tau,
+            0.2 * c.max_bias_n,
+            resolver=result.resolver,
+            max_step_s=float(t[1] - t[0]),
+            session=lane,
+            fixture=fixture,
+        )
+        wave_of = (pin, shape, frequency, float(t[-1]))
+        return _crossing_run(result, check, goal_pct_fs, driver_bandwidth_hz, wave_of)
+
+    runs = _on_lanes(session, run, waves)
     return ZeroCrossings(tuple(runs), goal_pct_fs, bandwidth_hz, driver_bandwidth_hz)
+
+
+def _crossing_run(
+    result: Build,
+    check: TransientCheck,
+    goal_pct_fs: float,
+    driver_bandwidth_hz: float,
+    wave: tuple[str, str, float, float],
+) -> CrossingRun:
+    """What one waveform's transient shows (its pin, shape, frequency and duration): raw
+    peak, time above the goal, the driver's view."""
+    pin, shape, frequency, duration_s = wave
+    error = np.max(np.abs(np.column_stack(list(check.error_pct.values()))), axis=1)
+    dt = np.gradient(check.t_s)
+    above = float(np.sum(dt[error > goal_pct_fs]))
+    seen = _driver_views(result, check, goal_pct_fs, driver_bandwidth_hz)
+    worst = max(seen, key=lambda v: v.filtered_peak_pct_fs)
+    return CrossingRun(
+        pin,
+        shape,
+        frequency,
+        float(error.max()),
+        above,
+        duration_s,
+        worst.filtered_peak_pct_fs,
+        max(v.glitch_area_uv_s for v in seen),
+        worst.delay_s,
+    )
+
+
+def _on_lanes(
+    session: NgspiceSession,
+    run: Callable[[T, NgspiceSession], R],
+    items: Sequence[T],
+) -> list[R]:
+    """``run(item, lane)`` for every item, in order, on as many threads as the session has
+    workers, each thread with its own worker (``NgspiceSession.lanes``); the threads only
+    wait on ngspice (each transient a process of its own) and do the little numpy between."""
+    with session.lanes() as lanes:
+        free: queue.SimpleQueue[NgspiceSession] = queue.SimpleQueue()
+        for lane in lanes:
+            free.put(lane)
+
+        def one(item: T) -> R:
+            lane = free.get()
+            try:
+                return run(item, lane)
+            finally:
+                free.put(lane)
+
+        with ThreadPoolExecutor(max_workers=len(lanes)) as pool:
+            return list(pool.map(one, items))
 
 
 def _driver_views(
