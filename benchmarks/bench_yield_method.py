@@ -1,12 +1,13 @@
 """Time the part choice by the linear model against the ngspice Monte Carlo, and compare picks.
 
 Speed (issue 19): the part choice of every built-in by ``--yield-method linear`` (sensitivities
-in ngspice, 100,000 boards in numpy, 200 boards confirmed in ngspice) and by today's
-``--yield-method ngspice`` with 200 boards per candidate, in the same run: wall time of each
-and their ratio. Agreement: the linear choice against the 1,000-board ngspice choice on the
-built-ins and on seeded random structures (``core.samples``: routings, moment arms, real
-matrices, n = 2..8), with each pick's 95% lower bound (linear) and ngspice yield, so a
-difference can be read against the confidence bound. Each row prints as soon as it is measured.
+per conduction state in numpy, 100,000 boards in numpy, 200 boards confirmed in ngspice) and by
+today's ``--yield-method ngspice`` with 200 boards per candidate, in the same run: wall time of
+each and their ratio, and the linear choice's CPU time (this process and its ngspice workers).
+Agreement: the linear choice against the 1,000-board ngspice choice on the built-ins and on
+seeded random structures (``core.samples``: routings, moment arms, real matrices, n = 2..8),
+with each pick's 95% lower bound (linear) and ngspice yield, so a difference can be read
+against the confidence bound. Each row prints as soon as it is measured.
 
 Run: ``.venv/bin/python benchmarks/bench_yield_method.py`` (speed, the four built-ins);
 ``--linear-only`` times the linear choice alone; ``--agreement N`` adds the 1,000-board
@@ -31,10 +32,22 @@ from resolver_circuits.validation.linear_yield import YieldMethod
 STUDY = Study(200, 0, (0.0, 70.0), Distribution.UNIFORM)
 
 
+def _cpu_s() -> float:
+    """CPU seconds of this process and of its children it has waited for (the ngspice
+    workers of its own sessions; not the loky workers, which outlive one choice)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def _timed(spec: Spec, study: Study) -> tuple[Choice, float]:
-    started = time.perf_counter()
+    choice, wall_s, _ = _timed_cpu(spec, study)
+    return choice, wall_s
+
+
+def _timed_cpu(spec: Spec, study: Study) -> tuple[Choice, float, float]:
+    started, cpu = time.perf_counter(), _cpu_s()
     choice = choose_parts(spec, study)
-    return choice, time.perf_counter() - started
+    return choice, time.perf_counter() - started, _cpu_s() - cpu
 
 
 def _pick(choice: Choice) -> str:
@@ -55,24 +68,25 @@ def _evidence(choice: Choice) -> str:
 
 def speed(names: list[str], linear_only: bool = False) -> None:
     print(
-        "| structure | linear (s) | parts | ngspice 200 (s) | parts | ratio | linear evidence "
-        "| load |"
+        "| structure | linear (s) | linear CPU (s) | parts | ngspice 200 (s) | parts | ratio "
+        "| linear evidence | load |"
     )
-    print("|---|---|---|---|---|---|---|---|", flush=True)
+    print("|---|---|---|---|---|---|---|---|---|", flush=True)
     for name in names:
         spec = builtin(name)
-        linear, linear_s = _timed(spec, STUDY)
+        linear, linear_s, cpu_s = _timed_cpu(spec, STUDY)
         if linear_only:
             print(
-                f"| {name} | {linear_s:.1f} | {_pick(linear)} | - | - | - | "
+                f"| {name} | {linear_s:.1f} | {cpu_s:.1f} | {_pick(linear)} | - | - | - | "
                 f"{_evidence(linear)} | {os.getloadavg()[0]:.1f} |",
                 flush=True,
             )
             continue
         ngspice, ngspice_s = _timed(spec, replace(STUDY, yield_method=YieldMethod.NGSPICE))
         print(
-            f"| {name} | {linear_s:.1f} | {_pick(linear)} | {ngspice_s:.1f} | {_pick(ngspice)} "
-            f"| {ngspice_s / linear_s:.1f}x | {_evidence(linear)} | {os.getloadavg()[0]:.1f} |",
+            f"| {name} | {linear_s:.1f} | {cpu_s:.1f} | {_pick(linear)} | {ngspice_s:.1f} "
+            f"| {_pick(ngspice)} | {ngspice_s / linear_s:.1f}x | {_evidence(linear)} "
+            f"| {os.getloadavg()[0]:.1f} |",
             flush=True,
         )
 
