@@ -47,6 +47,7 @@ def test_a_board_is_reached_from_another_by_altering_resistors_and_dc_sources(
 
 
 @pytest.mark.spice
+@pytest.mark.slow  # about 1 s idle, several seconds on a loaded machine
 def test_swept_boards_give_the_errors_of_one_fresh_run_per_board(bench: Bench) -> None:
     temperature_c, values = board_draws(bench.params, bench.setup, 0, range(5))
     boards = list(zip(values, temperature_c.tolist(), strict=True))

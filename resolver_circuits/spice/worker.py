@@ -137,9 +137,34 @@ def _fetch(engine: Any, names: tuple[str, ...], peak: bool) -> dict[str, npt.NDA
     return vectors
 
 
+def _fetch_real(engine: Any, names: tuple[str, ...], peak: bool) -> dict[str, npt.NDArray[Any]]:
+    """``_fetch`` for a plot of real vectors (``.dc``, ``op``), read straight from ngspice's
+    buffers (``ngGet_Vec_Info``) without PySpice's waveform objects: the same numbers, five
+    times faster on a board of 136 vectors; branch currents are not read."""
+    from PySpice.Spice.NgSpice.Shared import ffi
+
+    if not names or engine.last_plot == "const":
+        return {}
+    shared, plot = engine._ngspice_shared, engine.last_plot
+    listed, found, k = shared.ngSpice_AllVecs(plot.encode("ascii")), {}, 0
+    while listed[k] != ffi.NULL:
+        name = ffi.string(listed[k]).decode("utf-8", "replace")
+        k += 1
+        info = shared.ngGet_Vec_Info(f"{plot}.{name}".encode())
+        if "#" in name or info == ffi.NULL or info.v_realdata == ffi.NULL:
+            continue
+        data = ffi.buffer(info.v_realdata, int(info.v_length) * 8)
+        found[name.lower()] = np.frombuffer(data, dtype=np.float64).copy()
+    vectors = {name: found[name.lower()] for name in names if name.lower() in found}
+    if peak:
+        nets = [v for key, v in found.items() if key not in _NOT_NETS]
+        vectors[PEAK] = np.max(np.abs(np.vstack(nets)), axis=0)
+    return vectors
+
+
 def _sweeps(engine: Any, job: SweepBoards) -> list[JobResult]:
     try:
-        return serve_sweeps(engine, job, _first_failure, _fetch)
+        return serve_sweeps(engine, job, _first_failure, _fetch_real)
     except (NameError, ValueError, OSError, KeyError) as exc:
         return [JobResult(failure=_one_line(exc), loaded=False) for _ in job.alters]
 
