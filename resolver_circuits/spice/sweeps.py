@@ -13,7 +13,7 @@ net); a board whose sweep stopped early or that has a point without a solution i
 ``None``, and the caller solves it alone with ``operating_points`` (its retries with ``op``).
 A netlist outside the flattened subset, or boards that differ in more than those values, give
 ``None`` for every board (the caller then solves each alone). Measured (docs/performance.md,
-issue 19): one-dof's board at 500 points takes about 100 ms loaded afresh, 45 ms altered.
+issue 19): one-dof's board at 500 points took about 100 ms loaded afresh, 50 ms altered.
 """
 
 from __future__ import annotations
