@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from multiprocessing.connection import Connection, wait
 from types import TracebackType
@@ -35,6 +35,7 @@ __all__ = [
     "Job",
     "JobResult",
     "NgspiceSession",
+    "SweepBoards",
     "await_ready",
     "crash_error",
 ]
@@ -80,6 +81,20 @@ class JobResult:
     failure: str | None = None
     loaded: bool = True
     log: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class SweepBoards:
+    """Many boards of one testbench (``spice.sweeps``): the first board's testbench is
+    loaded once; board k runs its ``alters[k]`` (``alter`` commands, none for the first),
+    then ``command``; each board answers with its own ``JobResult`` (``vectors`` and
+    ``PEAK``), in order.
+    """
+
+    circuit: str
+    alters: tuple[tuple[str, ...], ...]
+    command: str
+    vectors: tuple[str, ...]
 
 
 def _child_env() -> dict[str, str]:
@@ -202,6 +217,12 @@ class NgspiceSession:
         self._timeout_s = timeout_s
         self._max_jobs = max_jobs_per_worker
         self._workers: list[_Worker] = []
+        self._launched: list[_Worker] = []  # started by ``launch``, not yet waited for
+
+    @property
+    def workers(self) -> int:
+        """How many worker processes the session keeps."""
+        return self._size
 
     def __enter__(self) -> NgspiceSession:
         return self
@@ -216,8 +237,16 @@ class NgspiceSession:
 
     def close(self) -> None:
         """Stop every worker process."""
+        while self._launched:
+            self._launched.pop().kill()
         while self._workers:
             self._workers.pop().stop()
+
+    def launch(self) -> None:
+        """Start the missing workers now, without waiting for them to load ngspice (the
+        first ``run`` waits): their start overlaps the caller's own work."""
+        missing = self._size - len(self._workers) - len(self._launched)
+        self._launched += [_Worker.start() for _ in range(max(0, missing))]
 
     def _start(self, count: int) -> None:
         """Start ``count`` workers in parallel and wait until each has loaded ngspice."""
@@ -232,7 +261,35 @@ class NgspiceSession:
             raise
         self._workers += started
 
+    @contextlib.contextmanager
+    def lanes(self) -> Iterator[list[NgspiceSession]]:
+        """This session's workers (started now if need be) lent out as one-worker sessions,
+        one per worker, for callers that run jobs from several threads: each lane is used by
+        one thread at a time. The workers come back to this session at the end."""
+        self._fill()
+        lent = []
+        for worker in self._workers:
+            lane = NgspiceSession(1, self._timeout_s, self._max_jobs)
+            lane._workers = [worker]
+            lent.append(lane)
+        self._workers = []
+        try:
+            yield lent
+        finally:
+            for lane in lent:
+                self._workers += lane._workers
+                lane._workers = []
+
     def _fill(self) -> None:
+        launched, self._launched = self._launched, []
+        try:
+            for worker in launched:
+                await_ready(worker)
+        except BaseException:
+            for worker in launched:
+                worker.kill()
+            raise
+        self._workers += launched
         for worker in [w for w in self._workers if w.jobs_done >= self._max_jobs]:
             self._workers.remove(worker)
             worker.stop()
@@ -247,7 +304,15 @@ class NgspiceSession:
             SimulationError: a worker could not start, crashed, or a job took longer than
                 ``timeout_s``; the busy workers are killed and replaced on the next call.
         """
-        results: dict[int, JobResult] = {}
+        return self._dispatch(jobs)
+
+    def run_sweeps(self, sweeps: Sequence[SweepBoards]) -> list[list[JobResult]]:
+        """Run board sweeps on the workers, in parallel (as ``run``): one list of board
+        results per message, in order."""
+        return self._dispatch(sweeps)
+
+    def _dispatch(self, jobs: Sequence[Any]) -> list[Any]:
+        results: dict[int, Any] = {}
         pending = list(range(len(jobs)))[::-1]
         busy: dict[int, tuple[int, float]] = {}  # id(worker) -> (job index, deadline)
         self._fill()
@@ -266,13 +331,13 @@ class NgspiceSession:
             raise
         return [results[i] for i in range(len(jobs))]
 
-    def _send(self, worker: _Worker, job: Job) -> None:
+    def _send(self, worker: _Worker, job: Job | SweepBoards) -> None:
         try:
             worker.requests.send(job)
         except OSError:  # the pipe broke: the worker died between jobs
             raise crash_error(worker) from None
 
-    def _collect(self, busy: dict[int, tuple[int, float]], results: dict[int, JobResult]) -> None:
+    def _collect(self, busy: dict[int, tuple[int, float]], results: dict[int, Any]) -> None:
         """Wait for the next finished jobs, a crash or a timeout among the busy workers."""
         active = [w for w in self._workers if id(w) in busy]
         deadline = min(busy[id(w)][1] for w in active)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from resolver_circuits.spice.session import NgspiceSession
 from resolver_circuits.validation.linear_mc import (
     LINEAR_BOARDS,
     LinearModel,
@@ -33,8 +34,9 @@ from resolver_circuits.validation.linear_mc import (
     board_draws,
     linear_monte_carlo,
 )
-from resolver_circuits.validation.montecarlo import Bench, FloatArray, MonteCarlo, board_errors
+from resolver_circuits.validation.montecarlo import Bench, FloatArray, MonteCarlo
 from resolver_circuits.validation.sensitivity import Sensitivities
+from resolver_circuits.validation.swept_boards import swept_board_errors
 from resolver_circuits.validation.yield_bound import YIELD_GOAL, yield_lower_bound
 
 CONFIRM_WORST = 100
@@ -129,9 +131,11 @@ def confirm(
     linear: MonteCarlo,
     jobs: int = 2,
     scheduler: str | None = None,
+    session: NgspiceSession | None = None,
 ) -> Confirmation:
     """The worst ``CONFIRM_WORST`` boards by the linear model and ``CONFIRM_RANDOM`` others
-    drawn at random (seeded by the Monte Carlo's seed), validated in ngspice."""
+    drawn at random (seeded by the Monte Carlo's seed), validated in ngspice (in ``session``
+    when given, else in their own; ``validation.swept_boards``)."""
     order = np.argsort(-linear.max_error_pct_fs, kind="stable")
     worst = order[:CONFIRM_WORST]
     rest = order[CONFIRM_WORST:]
@@ -139,8 +143,8 @@ def confirm(
     picked = rng.permutation(rest)[:CONFIRM_RANDOM]
     indices = [int(k) for k in (*worst, *np.sort(picked))]
     temperature_c, values = board_draws(bench.params, bench.setup, linear.seed, indices)
-    errors = board_errors(
-        bench, list(zip(values, temperature_c.tolist(), strict=True)), jobs, scheduler
+    errors = swept_board_errors(
+        bench, list(zip(values, temperature_c.tolist(), strict=True)), jobs, scheduler, session
     )
     ngspice = np.array(
         [float(np.max(np.abs(e))) if np.isfinite(e).all() else math.inf for e in errors]
@@ -177,5 +181,5 @@ def linear_yield(
     )
     if not evidence.linear_passed:
         return evidence
-    confirmation = confirm(bench, model, mc, shared.jobs, shared.scheduler)
+    confirmation = confirm(bench, model, mc, shared.jobs, shared.scheduler, shared.session)
     return replace(evidence, confirmation=confirmation)
