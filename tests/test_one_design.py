@@ -3,9 +3,9 @@ the SPICE netlist, the KiCad netlist, the KiCad schematic, the BOM and ``circuit
 the committed examples (netlists/, docs/kicad/) are the boards of the recorded part choice.
 
 The files are read back from the output folder as a person (or KiCad) would read them, each by
-its own reader: SPICE element lines, the KiCad netlist's components by regular expression
-(checked against kinparse's reading in the slow test), kiutils for the schematic, the csv
-module for the BOM.
+its own reader: SPICE element lines, the KiCad netlist by a generic S-expression reader
+(``tests.kicad_readers.read_kicad_netlist``, checked against kinparse in tests/test_kicad.py),
+kiutils for the schematic, the csv module for the BOM.
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from kinparse import parse_netlist
 
 from resolver_circuits.circuit.documents import circuit_json
 from resolver_circuits.cli import main
@@ -126,9 +125,6 @@ def test_every_file_of_a_build_shows_the_same_parts(name: str, tmp_path: Path) -
         find_grade("OPA4277UA")[1].quad_mpn
     }
     assert document["parts"]["opamp_grade"] == "OPA4277UA"
-    read = {p.ref: (p.value, {str(f.name): str(f.value) for f in p.fields}) for p in
-            parse_netlist(str(out / f"{name}.net")).parts}  # fmt: skip
-    assert read == netlist_components(out / f"{name}.net")  # the fast tests' reader is kinparse's
 
 
 def _net_fields(path: Path) -> dict[str, dict[str, str]]:
