@@ -80,17 +80,6 @@ def _box(targets: frozenset[State], nx: int) -> tuple[int, int, int, int]:
     return min(xs), max(xs), min(ys), max(ys)
 
 
-def _h(box: tuple[int, int, int, int] | None, i: int, nx: int) -> float:
-    """Weighted steps from cell ``i`` to the targets' bounding box (0 for the plane search)."""
-    if box is None:
-        return 0.0
-    iy, ix = divmod(i, nx)
-    x0, x1, y0, y1 = box
-    dx = x0 - ix if ix < x0 else (ix - x1 if ix > x1 else 0)
-    dy = y0 - iy if iy < y0 else (iy - y1 if iy > y1 else 0)
-    return GREED * (dx + dy)
-
-
 def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
     """A net's maps on the grid as it is now: cells taken by another net are walls (the
     blocker search, ``soft``, may cross other nets' tracks, not their pads, at a price)."""
@@ -144,16 +133,13 @@ class _Search:
 
     def __init__(self, grid: Grid, net: int, wide: bool, maps: Maps) -> None:
         self.grid, self.net, self.wide = grid, net, wide
-        n = grid.nx
         self.cells = grid.cells
-        self.steps = (-1, 1, -n, n)
-        self.via = bytearray(maps.via.tobytes())
-        self.cost: list[float] = maps.cost.ravel().tolist()
+        self.cost = maps.cost.reshape(LAYERS, grid.ny, grid.nx)
         vc = maps.via_cost
-        self.via_cost: list[float] = [float(VIA_COST)] * self.cells if vc is None else vc.tolist()
+        self.via_cost = np.full(self.cells, float(VIA_COST)) if vc is None else vc
         self.usable = maps.usable
         self.passable = maps.cost < INF
-        self.via_mask = np.frombuffer(self.via, dtype=np.bool_)
+        self.via_mask = maps.via.copy()
         self.labels: np.ndarray | None = None
 
     def _components(self) -> np.ndarray:
@@ -178,52 +164,27 @@ class _Search:
 
     def find(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
         """The cheapest path from any source to any target (to the bottom layer through a
-        via when ``targets`` is None), or None (at once when none can exist)."""
-        if not self.reachable(sources, targets):
-            return None
-        cells, nx, cost, via, via_cost = (
-            self.cells,
-            self.grid.nx,
-            self.cost,
-            self.via,
-            self.via_cost,
-        )
-        box = _box(targets, nx) if targets is not None else None
-        goal = None if targets is None else {layer * cells + i for layer, i in targets}
-        best = [INF] * (LAYERS * cells)
-        came: dict[int, int] = {}
-        heap: list[tuple[float, float, int]] = []
-        for layer, i in sorted(sources):
-            s = layer * cells + i
-            best[s], came[s] = 0.0, -1
-            heapq.heappush(heap, (_h(box, i, nx), 0.0, s))
-        while heap:
-            _, g, s = heapq.heappop(heap)
-            if g != best[s]:
-                continue
-            if (s >= cells) if goal is None else (s in goal):
-                return self._trace(came, s)
-            i = s if s < cells else s - cells
-            for t in (
-                s - 1,
-                s + 1,
-                s - nx,
-                s + nx,
-                (i + cells if s < cells else i) if via[i] else -1,
-            ):
-                if t < 0 or (c := cost[t]) == INF:
-                    continue
-                ng = g + c + (via_cost[i] if t % cells == i else 0.0)
-                if ng < best[t]:
-                    best[t], came[t] = ng, s
-                    heapq.heappush(heap, (ng + _h(box, t % cells, nx), ng, t))
-        return None
+        via when ``targets`` is None), or None (at once when none can exist).
 
-    def _trace(self, came: dict[int, int], end: int) -> list[State]:
-        path = [end]
-        while (prev := came[path[-1]]) >= 0:
-            path.append(prev)
-        return [divmod(s, self.cells) for s in reversed(path)]
+        The search runs in a window around the sources and targets (``Window``), grown
+        while it would step out of it, and on the whole grid last: the same states in the
+        same order as on the whole grid, so the same path."""
+        nx, ny = self.grid.nx, self.grid.ny
+        ends = list(sources) + list(targets or ())
+        xs, ys = [i % nx for _, i in ends], [i // nx for _, i in ends]
+        box = _box(targets, nx) if targets is not None else None
+        margin = WINDOW_MARGIN
+        while True:
+            x0, x1 = max(min(xs) - margin, 0), min(max(xs) + margin, nx - 1)
+            y0, y1 = max(min(ys) - margin, 0), min(max(ys) + margin, ny - 1)
+            whole = (x0, y0, x1, y1) == (0, 0, nx - 1, ny - 1)
+            if whole and not self.reachable(sources, targets):
+                return None
+            window = Window(self, (x0, y0, x1, y1), box, not whole)
+            found = window.search(sources, targets)
+            if found is not ESCAPED:
+                return found
+            margin *= WINDOW_GROWTH
 
     def commit(self, path: list[State]) -> None:
         """The path committed to the grid (``commit_path``)."""
@@ -234,8 +195,116 @@ class _Search:
         n, r = self.grid.nx, VIA_REACH
         for a in vias:
             for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
-                self.via[a + dy * n + dx] = 0
+                self.via_mask[a + dy * n + dx] = False
             self.labels = None
+
+
+WINDOW_MARGIN = 12
+"""Cells around a search's sources and targets it first runs in."""
+WINDOW_GROWTH = 4
+OUT = -1.0
+"""The cost of a window's rim cells that are passable: stepping there leaves the window."""
+ESCAPED: list[State] = []
+
+
+class Window:
+    """One search's tables in a window of the grid, in local flat states ``layer * cells +
+    (iy - y0) * width + (ix - x0)`` (ordered as the grid's, so that the heap breaks ties
+    the same way). Passable cells of the window's rim cost ``OUT``."""
+
+    def __init__(
+        self,
+        search: _Search,
+        bounds: tuple[int, int, int, int],
+        box: tuple[int, int, int, int] | None,
+        rim: bool,
+    ) -> None:
+        x0, y0, x1, y1 = bounds
+        self.x0, self.y0, self.nx = x0, y0, search.grid.nx
+        self.width, self.full = x1 - x0 + 1, search.cells
+        self.cells = self.width * (y1 - y0 + 1)
+        cost = search.cost[:, y0 : y1 + 1, x0 : x1 + 1].copy()
+        if rim:
+            for edge in (cost[:, 0, :], cost[:, -1, :], cost[:, :, 0], cost[:, :, -1]):
+                edge[edge < INF] = OUT
+        self.cost: list[float] = cost.ravel().tolist()
+        grid = search.grid.ny, search.grid.nx
+        flat = np.s_[y0 : y1 + 1, x0 : x1 + 1]
+        self.via = search.via_mask.reshape(grid)[flat].tobytes()
+        self.via_cost: list[float] = search.via_cost.reshape(grid)[flat].ravel().tolist()
+        self.h = self._heuristic(bounds, box)
+
+    def _heuristic(
+        self, bounds: tuple[int, int, int, int], box: tuple[int, int, int, int] | None
+    ) -> list[float]:
+        """``GREED`` times the steps from each state to the targets' box (0 with none)."""
+        if box is None:
+            return [0.0] * (LAYERS * self.cells)
+        x0, y0, x1, y1 = bounds
+        bx0, bx1, by0, by1 = box
+        xs, ys = np.arange(x0, x1 + 1), np.arange(y0, y1 + 1)
+        dx = np.maximum(bx0 - xs, 0) + np.maximum(xs - bx1, 0)
+        dy = np.maximum(by0 - ys, 0) + np.maximum(ys - by1, 0)
+        h: list[float] = (GREED * (dy[:, None] + dx[None, :])).ravel().tolist()
+        return h * LAYERS
+
+    def local(self, state: State) -> int:
+        layer, i = state
+        iy, ix = divmod(i, self.nx)
+        return layer * self.cells + (iy - self.y0) * self.width + ix - self.x0
+
+    def state(self, s: int) -> State:
+        layer, i = divmod(s, self.cells)
+        iy, ix = divmod(i, self.width)
+        return layer, (iy + self.y0) * self.nx + ix + self.x0
+
+    def search(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
+        """A* in the window: the path, None, or ``ESCAPED`` when it would leave the window."""
+        cells, nx, cost, via, via_cost, h = (
+            self.cells,
+            self.width,
+            self.cost,
+            self.via,
+            self.via_cost,
+            self.h,
+        )
+        goal = None if targets is None else {self.local(t) for t in targets}
+        best = [INF] * (LAYERS * cells)
+        came: dict[int, int] = {}
+        heap: list[tuple[float, float, int]] = []
+        for source in sorted(sources):
+            s = self.local(source)
+            best[s], came[s] = 0.0, -1
+            heapq.heappush(heap, (h[s], 0.0, s))
+        while heap:
+            _, g, s = heapq.heappop(heap)
+            if g != best[s]:
+                continue
+            if (s >= cells) if goal is None else (s in goal):
+                return self._trace(came, s)
+            i = s if s < cells else s - cells
+            for t in (s - 1, s + 1, s - nx, s + nx):
+                if (c := cost[t]) == INF:
+                    continue
+                if (ng := g + c) < best[t]:
+                    if c == OUT:
+                        return ESCAPED
+                    best[t], came[t] = ng, s
+                    heapq.heappush(heap, (ng + h[t], ng, t))
+            if via[i]:
+                t = i + cells if s < cells else i
+                if (c := cost[t]) != INF and (ng := g + c + via_cost[i]) < best[t]:
+                    if c == OUT:
+                        return ESCAPED
+                    best[t], came[t] = ng, s
+                    heapq.heappush(heap, (ng + h[t], ng, t))
+        return None
+
+    def _trace(self, came: dict[int, int], end: int) -> list[State]:
+        path = [end]
+        while (prev := came[path[-1]]) >= 0:
+            path.append(prev)
+        return [self.state(s) for s in reversed(path)]
 
 
 def footprint(grid: Grid, wide: bool, path: list[State]) -> tuple[set[State], list[int]]:
