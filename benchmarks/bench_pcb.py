@@ -12,17 +12,25 @@ clock with the CPU time in brackets (this process's for place and route, the pcb
 subprocess's for KiCad): on a shared, loaded machine the CPU time is what an idle one takes.
 
 The baseline in the same run is the build alone (``circuit.compile.build`` plus the KiCad
-netlist/schematic writers: ``drawing_files``), so the ratio says what ``--pcb`` adds.
+netlist/schematic writers: ``drawing_files``), so the ratio says what ``--pcb`` adds. With
+``--baseline DIR`` (a checkout of older code, e.g. ``git archive 0b03156 | tar -x -C DIR``)
+each board is also placed and routed by that code, in a subprocess of the same run, right
+before this code's; the last columns give its place+route time, its nets left unrouted, and
+the speed-up (its CPU time over this code's).
 
 Run: ``PYTHONPATH=. .venv/bin/python benchmarks/bench_pcb.py`` (``--only fully-coupled one-dof``,
-``--skip-hand``, ``--layers 4``).
+``--skip-hand``, ``--layers 4``, ``--baseline DIR``).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import resource
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -74,7 +82,36 @@ def _children_cpu_s() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def measure(name: str, spec: Spec, layers: int) -> str:
+BASELINE_SCRIPT = """
+import sys, time
+sys.path.insert(0, "benchmarks")
+import bench_pcb as b
+name, layers = sys.argv[1], int(sys.argv[2])
+spec = dict(b.cases(False))[name]
+board = b.board_of_build(b.build(spec, options=b.board_options(spec)), extras=True)
+t, c = time.perf_counter(), time.process_time()
+layout = b.layout_board(board, layers)
+print(time.perf_counter() - t, time.process_time() - c, len(layout.routing.unrouted))
+"""
+"""Place and route one board with the baseline checkout's code (run in its folder)."""
+
+
+def baseline(folder: Path, name: str, layers: int) -> tuple[float, float, int]:
+    """The baseline code's place+route of a board: wall s, CPU s, nets left unrouted."""
+    env = {**os.environ, "PYTHONPATH": str(folder)}
+    out = subprocess.run(
+        [sys.executable, "-c", BASELINE_SCRIPT, name, str(layers)],
+        cwd=folder,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    return float(out[-3]), float(out[-2]), int(out[-1])
+
+
+def measure(name: str, spec: Spec, layers: int, folder: Path | None) -> str:
+    old = baseline(folder, name, layers) if folder else None
     t0 = time.perf_counter()
     board = board_of_build(build(spec, options=board_options(spec)), extras=True)
     drawing_files(board)
@@ -84,12 +121,15 @@ def measure(name: str, spec: Spec, layers: int) -> str:
     checked = run_pcbnew(plan_json(layout), board.name, {})
     t3, k3 = time.perf_counter(), _children_cpu_s()
     o = layout.outline
-    return (
+    row = (
         f"| {name} | {len(layout.placed)} | {o.width_mm:g} x {o.height_mm:g} | "
         f"{layout.spread:g} | {t1 - t0:.1f} | {t2 - t1:.1f} ({c2 - c1:.1f}) | "
         f"{t3 - t2:.1f} ({k3 - k2:.1f}) | {(t3 - t1) / (t1 - t0):.1f} | "
         f"{len(layout.routing.unrouted)} | {checked.drc_errors} | {checked.unconnected} |"
     )
+    if old is None:
+        return row
+    return row + f" {old[0]:.1f} ({old[1]:.1f}) | {old[2]} | {old[1] / (c2 - c1):.1f} |"
 
 
 def main() -> None:
@@ -97,18 +137,20 @@ def main() -> None:
     parser.add_argument("--only", nargs="*", help="cases by name (default: all)")
     parser.add_argument("--skip-hand", action="store_true")
     parser.add_argument("--layers", type=int, default=2, choices=(2, 4))
+    parser.add_argument("--baseline", type=Path, help="a checkout of older code to compare")
     args = parser.parse_args()
+    extra = " old place+route s (CPU s) | old unrouted | CPU speed-up |" if args.baseline else ""
     print(
         "| board | parts | mm | gaps x | build s (baseline) | place+route s (CPU s) | "
         "KiCad s (CPU s) | "
-        "pcb / build | unrouted nets | DRC errors | unconnected |"
+        "pcb / build | unrouted nets | DRC errors | unconnected |" + extra
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|" + "---|" * extra.count("|"))
     for name, spec in cases(args.skip_hand):
         if args.only and name not in args.only:
             continue
         try:
-            print(measure(name, spec, args.layers), flush=True)
+            print(measure(name, spec, args.layers, args.baseline), flush=True)
         except ResolverCircuitsError as error:
             print(f"| {name} | failed: {error} |", flush=True)
 

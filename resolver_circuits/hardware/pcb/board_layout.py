@@ -74,14 +74,15 @@ def holes_of(outline: Box) -> tuple[tuple[float, float], ...]:
 def layout_board(board: Board, layers: int = 2) -> Layout:
     """Place and route a board (``board_of_build(..., extras=True)``); a board that does not
     route completely is placed again with more room (``SPREADS``), and the first complete
-    routing is kept (else the one with the fewest nets left).
+    routing is kept (else the one with the fewest nets left). A placement whose negotiated
+    congestion stalls is given up at once, but the last (``routing.route_board``).
 
     Raises:
         FootprintError: a part's footprint is not in KiCad's libraries.
     """
     best: Layout | None = None
     for spread in SPREADS:
-        layout = _layout(board, layers, spread)
+        layout = _layout(board, layers, spread, give_up=spread != SPREADS[-1])
         if best is None or len(layout.routing.unrouted) < len(best.routing.unrouted):
             best = layout
         if not best.routing.unrouted:
@@ -90,8 +91,9 @@ def layout_board(board: Board, layers: int = 2) -> Layout:
     return best
 
 
-def _layout(board: Board, layers: int, spread: float) -> Layout:
-    """One placement, its gaps scaled by ``spread``, and its routing."""
+def _layout(board: Board, layers: int, spread: float, give_up: bool = False) -> Layout:
+    """One placement, its gaps scaled by ``spread``, and its routing (stopped early when
+    ``give_up`` and the placement is too tight: ``routing.route_board``)."""
     parts = physical_parts(board)
     placed = place(group_parts(board, parts), Spacing().scaled(spread))
     outline, placed = _outline(placed)
@@ -99,7 +101,7 @@ def _layout(board: Board, layers: int, spread: float) -> Layout:
     r = HOLE_DIAMETER_MM / 2
     hole_boxes = [Box(x - r, y - r, x + r, y + r) for x, y in holes]
     power = power_nets(board, placed)
-    routing = route_board(outline, placed, hole_boxes, power, GROUND)
+    routing = route_board(outline, placed, hole_boxes, power, GROUND, give_up)
     return Layout(
         board.name,
         layers,

@@ -38,6 +38,9 @@ ITERATIONS = 40
 PRESENT_START = 0.5
 PRESENT_GROWTH = 2.0
 HISTORY_STEP = 1.0
+STALL_ROUNDS = 8
+"""Rounds without fewer shared cells than ever after which the rounds stop: a placement
+that settles has fewer every round or two (the four built-ins, random n = 2..5)."""
 TIE_ROUNDS = 4
 """Settle, tie the plane's islands, settle again: at most this many times."""
 
@@ -50,9 +53,12 @@ class _Usage:
     cells: dict[int, set[State]] = field(default_factory=dict)
     routes: dict[int, Route] = field(default_factory=dict)
     missed: dict[int, int] = field(default_factory=dict)
+    flat: dict[int, np.ndarray] = field(default_factory=dict)
+    """Each net's cells as flat indices into ``count`` (kept while its cells are)."""
 
     def add(self, net: int, cells: set[State]) -> None:
         self.cells.setdefault(net, set()).update(cells)
+        self.flat.pop(net, None)
 
     def place(self, net: int) -> None:
         layer, index = _arrays(self.cells.get(net, set()))
@@ -60,7 +66,14 @@ class _Usage:
 
     def remove(self, net: int) -> None:
         layer, index = _arrays(self.cells.pop(net, set()))
+        self.flat.pop(net, None)
         np.add.at(self.count, (layer, index), -1)
+
+    def flat_cells(self, net: int) -> np.ndarray:
+        if net not in self.flat:
+            layer, index = _arrays(self.cells[net])
+            self.flat[net] = layer * self.count.shape[1] + index
+        return self.flat[net]
 
 
 def _arrays(cells: set[State]) -> tuple[np.ndarray, np.ndarray]:
@@ -155,10 +168,8 @@ def _rip(grid: Grid, usage: _Usage, net: int) -> None:
 
 def _sharing(usage: _Usage) -> list[int]:
     """The nets on a cell another net uses too."""
-    shared = usage.count > 1
-    return sorted(
-        net for net, cells in usage.cells.items() if any(shared[layer, i] for layer, i in cells)
-    )
+    shared = (usage.count > 1).ravel()
+    return sorted(net for net in usage.cells if shared[usage.flat_cells(net)].any())
 
 
 def _settle(
@@ -167,20 +178,27 @@ def _settle(
     by_net: dict[int, NetJob],
     present: float,
     fixed: frozenset[int],
-) -> float:
-    """Rounds until no cell is shared (or ``ITERATIONS``); the present factor reached. The
+) -> tuple[float, bool]:
+    """Rounds until no cell is shared (or ``ITERATIONS``, or ``STALL_ROUNDS`` without fewer
+    shared cells than ever: stalled); the present factor reached and whether it stalled. The
     ``fixed`` nets are not routed again (the plane once it has ties: the others move)."""
+    fewest, since = grid.cells * LAYERS, 0
     for _ in range(ITERATIONS):
         sharing = _sharing(usage)
         if not sharing:
-            break
-        grid.history[usage.count > 1] += HISTORY_STEP
+            return present, False
+        shared = usage.count > 1
+        count = int(shared.sum())
+        fewest, since = (count, 0) if count < fewest else (fewest, since + 1)
+        if since >= STALL_ROUNDS:
+            return present, True
+        grid.history[shared] += HISTORY_STEP
         present *= PRESENT_GROWTH
         movable = [n for n in sharing if n not in fixed] or sharing
         for net in movable:
             _rip(grid, usage, net)
             _route(grid, usage, by_net[net], present)
-    return present
+    return present, False
 
 
 def _owners(grid: Grid, usage: _Usage) -> Ints:
@@ -219,21 +237,30 @@ def _tie(grid: Grid, usage: _Usage, plane: NetJob, present: float) -> bool:
     return added
 
 
-def negotiate(grid: Grid, jobs: list[NetJob]) -> tuple[dict[int, Route], list[NetJob]]:
-    """The jobs (signal and plane, not the tie) routed by negotiated congestion; the routes
-    that share no cell (their copper and vias committed to the grid) and the jobs left (a
-    pad unreached or a cell still shared at the end)."""
+@dataclass(frozen=True, slots=True)
+class Negotiated:
+    """What negotiation routed (the routes that share no cell, their copper and vias
+    committed to the grid), the jobs left (a pad unreached or a cell still shared at the
+    end), and whether its rounds stalled (``STALL_ROUNDS``)."""
+
+    kept: dict[int, Route]
+    left: list[NetJob]
+    stalled: bool
+
+
+def negotiate(grid: Grid, jobs: list[NetJob]) -> Negotiated:
+    """The jobs (signal and plane, not the tie) routed by negotiated congestion."""
     usage = _Usage(np.zeros((LAYERS, grid.cells), dtype=np.int32))
     by_net = {j.net: j for j in jobs}
     present = PRESENT_START
     for job in jobs:
         _route(grid, usage, job, present)
     plane = next((j for j in jobs if j.plane), None)
-    present = _settle(grid, usage, by_net, present, frozenset())
+    present, stalled = _settle(grid, usage, by_net, present, frozenset())
     for _ in range(TIE_ROUNDS if plane else 0):
-        if plane is None or not _tie(grid, usage, plane, present):
+        if plane is None or stalled or not _tie(grid, usage, plane, present):
             break
-        present = _settle(grid, usage, by_net, present, frozenset({plane.net}))
+        present, stalled = _settle(grid, usage, by_net, present, frozenset({plane.net}))
     left = set(_sharing(usage)) | {n for n, m in usage.missed.items() if m}
     for net in sorted(left):
         _rip(grid, usage, net)
@@ -241,4 +268,4 @@ def negotiate(grid: Grid, jobs: list[NetJob]) -> tuple[dict[int, Route], list[Ne
         for layer, index in sorted(cells):
             grid.take(layer, index, net)
     kept = {n: usage.routes[n] for n in sorted(usage.routes) if n not in left}
-    return kept, [by_net[n] for n in sorted(left)]
+    return Negotiated(kept, [by_net[n] for n in sorted(left)], stalled)

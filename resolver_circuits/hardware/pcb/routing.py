@@ -153,17 +153,27 @@ def _prim(
 
 
 def route_board(
-    outline: Box, placed: list[Placed], holes: list[Box], power: frozenset[str], plane: str
+    outline: Box,
+    placed: list[Placed],
+    holes: list[Box],
+    power: frozenset[str],
+    plane: str,
+    give_up: bool = False,
 ) -> Routing:
     """Route every net of a placed board (deterministic: nets in a fixed order): negotiated
     congestion first, the strict router with rip-up for what it leaves and for the ground
-    plane's islands; the ``plane`` net's pads get vias into the bottom ground zone."""
+    plane's islands; the ``plane`` net's pads get vias into the bottom ground zone. With
+    ``give_up``, a board whose negotiation stalls stops there (the nets it left unrouted):
+    the placement is too tight, and another is tried (``board_layout.SPREADS``)."""
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
     grid = _grid(outline, placed, list(holes), ids)
     jobs = _jobs(grid, placed, ids, power, plane)
-    kept, _ = negotiate(grid, [j for j in jobs if not j.tie])
-    routes, failed = route_all(grid, jobs, kept)
+    negotiated = negotiate(grid, [j for j in jobs if not j.tie])
+    if give_up and negotiated.stalled:
+        kept = [negotiated.kept[n] for n in sorted(negotiated.kept)]
+        return _tracks(kept, negotiated.left, grid, names)
+    routes, failed = route_all(grid, jobs, negotiated.kept)
     return _tracks(routes, failed, grid, names)
 
 
