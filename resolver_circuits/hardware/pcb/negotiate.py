@@ -30,6 +30,7 @@ from resolver_circuits.hardware.pcb.router import (
     State,
     _Search,
     footprint,
+    usable,
     via_cells,
     wide_ok,
 )
@@ -152,7 +153,7 @@ def _connect(
             maps = _maps(grid, usage, job.net, wide, present)
             searches[wide] = _Search(grid, job.net, wide, maps)
         search = searches[wide]
-        starts = {s for s in sources if search.usable[s]} if wide else sources
+        starts = usable(search.usable, sources) if wide else sources
         path = search.find(starts, targets) if starts else None
         if path is not None:
             return path, wide

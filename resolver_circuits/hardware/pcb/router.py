@@ -141,6 +141,20 @@ class _Search:
         self.passable = maps.cost < INF
         self.via_mask = maps.via.copy()
         self.labels: np.ndarray | None = None
+        self.whole: Tables | None = None
+        """The whole grid's tables, made once (for the searches that need the whole grid)."""
+
+    def tables(self, bounds: tuple[int, int, int, int], rim: bool) -> Tables:
+        """The search's tables in a window (``Window``), or the whole grid's."""
+        if rim:
+            return _window_tables(self, bounds)
+        if self.whole is None:
+            self.whole = Tables(
+                self.cost.ravel().tolist(),
+                bytearray(self.via_mask.tobytes()),
+                self.via_cost.tolist(),
+            )
+        return self.whole
 
     def _components(self) -> np.ndarray:
         """Connected components of the passable states, by flat state (front, then back): a
@@ -177,9 +191,11 @@ class _Search:
         while True:
             x0, x1 = max(min(xs) - margin, 0), min(max(xs) + margin, nx - 1)
             y0, y1 = max(min(ys) - margin, 0), min(max(ys) + margin, ny - 1)
-            whole = (x0, y0, x1, y1) == (0, 0, nx - 1, ny - 1)
-            if whole and not self.reachable(sources, targets):
-                return None
+            whole = (x1 - x0 + 1) * (y1 - y0 + 1) > WHOLE_SHARE * nx * ny
+            if whole:
+                x0, y0, x1, y1 = 0, 0, nx - 1, ny - 1
+                if not self.reachable(sources, targets):
+                    return None
             window = Window(self, (x0, y0, x1, y1), box, not whole)
             found = window.search(sources, targets)
             if found is not ESCAPED:
@@ -196,21 +212,47 @@ class _Search:
         for a in vias:
             for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
                 self.via_mask[a + dy * n + dx] = False
+                if self.whole is not None:
+                    self.whole.via[a + dy * n + dx] = 0
             self.labels = None
 
 
 WINDOW_MARGIN = 12
 """Cells around a search's sources and targets it first runs in."""
 WINDOW_GROWTH = 4
+WHOLE_SHARE = 0.5
+"""A window larger than this share of the grid is the whole grid (its tables made once)."""
 OUT = -1.0
 """The cost of a window's rim cells that are passable: stepping there leaves the window."""
 ESCAPED: list[State] = []
 
 
+@dataclass(frozen=True, slots=True)
+class Tables:
+    """What a search's loop reads, as flat lists: each state's cost, each cell's via flag
+    and via cost."""
+
+    cost: list[float]
+    via: bytearray
+    via_cost: list[float]
+
+
+def _window_tables(search: _Search, bounds: tuple[int, int, int, int]) -> Tables:
+    """The tables of a window, its rim's passable cells at ``OUT``."""
+    x0, y0, x1, y1 = bounds
+    cost = search.cost[:, y0 : y1 + 1, x0 : x1 + 1].copy()
+    for edge in (cost[:, 0, :], cost[:, -1, :], cost[:, :, 0], cost[:, :, -1]):
+        edge[edge < INF] = OUT
+    grid = search.grid.ny, search.grid.nx
+    flat = np.s_[y0 : y1 + 1, x0 : x1 + 1]
+    via = bytearray(search.via_mask.reshape(grid)[flat].tobytes())
+    return Tables(cost.ravel().tolist(), via, search.via_cost.reshape(grid)[flat].ravel().tolist())
+
+
 class Window:
-    """One search's tables in a window of the grid, in local flat states ``layer * cells +
-    (iy - y0) * width + (ix - x0)`` (ordered as the grid's, so that the heap breaks ties
-    the same way). Passable cells of the window's rim cost ``OUT``."""
+    """One search in a window of the grid (or the whole grid), in local flat states ``layer
+    * cells + (iy - y0) * width + (ix - x0)`` (ordered as the grid's, so that the heap
+    breaks ties the same way). Passable cells of a window's rim cost ``OUT``."""
 
     def __init__(
         self,
@@ -221,17 +263,9 @@ class Window:
     ) -> None:
         x0, y0, x1, y1 = bounds
         self.x0, self.y0, self.nx = x0, y0, search.grid.nx
-        self.width, self.full = x1 - x0 + 1, search.cells
+        self.width = x1 - x0 + 1
         self.cells = self.width * (y1 - y0 + 1)
-        cost = search.cost[:, y0 : y1 + 1, x0 : x1 + 1].copy()
-        if rim:
-            for edge in (cost[:, 0, :], cost[:, -1, :], cost[:, :, 0], cost[:, :, -1]):
-                edge[edge < INF] = OUT
-        self.cost: list[float] = cost.ravel().tolist()
-        grid = search.grid.ny, search.grid.nx
-        flat = np.s_[y0 : y1 + 1, x0 : x1 + 1]
-        self.via = search.via_mask.reshape(grid)[flat].tobytes()
-        self.via_cost: list[float] = search.via_cost.reshape(grid)[flat].ravel().tolist()
+        self.tables = search.tables(bounds, rim)
         self.h = self._heuristic(bounds, box)
 
     def _heuristic(
@@ -260,14 +294,8 @@ class Window:
 
     def search(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
         """A* in the window: the path, None, or ``ESCAPED`` when it would leave the window."""
-        cells, nx, cost, via, via_cost, h = (
-            self.cells,
-            self.width,
-            self.cost,
-            self.via,
-            self.via_cost,
-            self.h,
-        )
+        cells, nx, h = self.cells, self.width, self.h
+        cost, via, via_cost = self.tables.cost, self.tables.via, self.tables.via_cost
         goal = None if targets is None else {self.local(t) for t in targets}
         best = [INF] * (LAYERS * cells)
         came: dict[int, int] = {}
@@ -305,6 +333,15 @@ class Window:
         while (prev := came[path[-1]]) >= 0:
             path.append(prev)
         return [self.state(s) for s in reversed(path)]
+
+
+def usable(mask: Bools, states: set[State]) -> set[State]:
+    """The states where ``mask`` (by layer and cell) is true."""
+    listed = list(states)
+    if not listed:
+        return set()
+    layer, index = np.array(listed, dtype=np.int64).T
+    return {s for s, ok in zip(listed, mask[layer, index].tolist(), strict=True) if ok}
 
 
 def footprint(grid: Grid, wide: bool, path: list[State]) -> tuple[set[State], list[int]]:
@@ -351,7 +388,7 @@ def _connect(
             grid, job.net, wide, strict_maps(grid, job.net, wide)
         )
         searches[wide] = search
-        starts = {s for s in sources if search.usable[s]} if wide else sources
+        starts = usable(search.usable, sources) if wide else sources
         path = search.find(starts, targets) if starts else None
         if path is not None:
             search.commit(path)
