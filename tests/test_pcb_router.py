@@ -1,4 +1,4 @@
-"""The maze router's search (``hardware.pcb.router``) on seeded random cost maps: the A* run
+"""The maze router's search (``hardware.pcb.astar``) on seeded random cost maps: the A* run
 in a window around a connection finds the path the whole-grid search finds, windows that
 would be left are grown, and a connection with no path gets None; and negotiated
 congestion (``hardware.pcb.negotiate``) stalls on a board it cannot settle. Pure Python,
@@ -9,11 +9,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from resolver_circuits.hardware.pcb import router
+from resolver_circuits.hardware.pcb import astar
+from resolver_circuits.hardware.pcb.astar import INF, Maps, State, _Search
 from resolver_circuits.hardware.pcb.footprints import Box
 from resolver_circuits.hardware.pcb.negotiate import negotiate
 from resolver_circuits.hardware.pcb.route_grid import BLOCKED, LAYERS, Grid
-from resolver_circuits.hardware.pcb.router import INF, Maps, NetJob, State, _Search
+from resolver_circuits.hardware.pcb.router import NetJob
 
 
 def _random_maps(seed: int) -> tuple[Grid, Maps]:
@@ -53,16 +54,16 @@ def test_a_search_in_a_window_finds_the_whole_grids_path(
         maps.cost[:, [b - 1, b + 1, b - grid.nx, b + grid.nx]] = INF
         maps.via[b] = False
     escaped = []
-    search_in = router.Window.search
+    search_in = astar.Window.search
 
-    def counted(window: router.Window, *args: object) -> list[State] | None:
+    def counted(window: astar.Window, *args: object) -> list[State] | None:
         found = search_in(window, *args)  # type: ignore[arg-type]
-        escaped.append(found is router.ESCAPED)
+        escaped.append(found is astar.ESCAPED)
         return found
 
-    monkeypatch.setattr(router.Window, "search", counted)
+    monkeypatch.setattr(astar.Window, "search", counted)
     windowed = [_Search(grid, 0, False, maps).find({a}, frozenset({b})) for a, b in pairs]
-    monkeypatch.setattr(router, "WINDOW_MARGIN", 10**6)
+    monkeypatch.setattr(astar, "WINDOW_MARGIN", 10**6)
     whole = [_Search(grid, 0, False, maps).find({a}, frozenset({b})) for a, b in pairs]
     assert windowed == whole
     assert any(escaped) and not all(escaped)
@@ -74,7 +75,7 @@ def test_a_search_to_any_via_finds_the_whole_grids_path(monkeypatch: pytest.Monk
     grid, maps = _random_maps(3)
     sources = [a for a, _ in _pairs(grid, maps, 3, 30)]
     windowed = [_Search(grid, 0, False, maps).find({a}, None) for a in sources]
-    monkeypatch.setattr(router, "WINDOW_MARGIN", 10**6)
+    monkeypatch.setattr(astar, "WINDOW_MARGIN", 10**6)
     whole = [_Search(grid, 0, False, maps).find({a}, None) for a in sources]
     assert windowed == whole and any(p is not None for p in whole)
 

@@ -18,17 +18,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from resolver_circuits.hardware.pcb.astar import INF, VIA_COST, Maps, State, _Search
 from resolver_circuits.hardware.pcb.plane import next_island
 from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Grid, Ints
 from resolver_circuits.hardware.pcb.router import (
     BOTTOM_COST,
-    INF,
-    VIA_COST,
-    Maps,
     NetJob,
     Route,
-    State,
-    _Search,
     footprint,
     usable,
     via_cells,

@@ -15,8 +15,9 @@ import itertools
 import numpy as np
 from scipy import ndimage
 
+from resolver_circuits.hardware.pcb.astar import State
 from resolver_circuits.hardware.pcb.route_grid import FREE, LAYERS, Bools, Grid, Ints
-from resolver_circuits.hardware.pcb.router import NetJob, State
+from resolver_circuits.hardware.pcb.router import NetJob
 
 
 def _pour(grid: Grid, plane: int, own: Ints) -> Bools:

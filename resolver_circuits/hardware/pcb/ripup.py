@@ -12,16 +12,10 @@ from __future__ import annotations
 
 from collections import Counter, deque
 
+from resolver_circuits.hardware.pcb.astar import State, _Search
 from resolver_circuits.hardware.pcb.plane import islands_left, next_island
 from resolver_circuits.hardware.pcb.route_grid import FREE, Grid
-from resolver_circuits.hardware.pcb.router import (
-    NetJob,
-    Route,
-    State,
-    _Search,
-    route_net,
-    strict_maps,
-)
+from resolver_circuits.hardware.pcb.router import NetJob, Route, route_net, strict_maps
 
 MAX_RIPS = 12
 ROUNDS = 3
