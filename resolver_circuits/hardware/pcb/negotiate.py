@@ -37,7 +37,9 @@ PRESENT_GROWTH = 2.0
 HISTORY_STEP = 1.0
 STALL_ROUNDS = 8
 """Rounds without fewer shared cells than ever after which the rounds stop: a placement
-that settles has fewer every round or two (the four built-ins, random n = 2..5)."""
+that settles makes a new low every round or two (one-dof, pseudo-triangular and
+fully-coupled, measured), one that does not hovers at a few cells (routing-n5 and n6 at
+gaps x 1: 5 to 7 shared cells for 10 rounds)."""
 TIE_ROUNDS = 4
 """Settle, tie the plane's islands, settle again: at most this many times."""
 
