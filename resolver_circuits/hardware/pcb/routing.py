@@ -21,10 +21,6 @@ from resolver_circuits.hardware.pcb.route_grid import (
 from resolver_circuits.hardware.pcb.router import NetJob, Route
 
 HOLE_KEEP_MM = 0.8
-RIP_UP_AFTER_STALL = 4
-"""A placement whose negotiation stalls is given up (``give_up``) if it left more nets than
-this; fewer go on to rip-up (routing-n6 at gaps x 1.5 stalled with 2 nets left, at x 1
-with 10; routing-n5 at x 1 with 9)."""
 CORE = 0.7
 """Below 1/sqrt(2): the core of a round pad's box lies inside the circle."""
 
@@ -167,15 +163,14 @@ def route_board(
     """Route every net of a placed board (deterministic: nets in a fixed order): negotiated
     congestion first, the strict router with rip-up for what it leaves and for the ground
     plane's islands; the ``plane`` net's pads get vias into the bottom ground zone. With
-    ``give_up``, a board whose negotiation stalls with more than ``RIP_UP_AFTER_STALL`` nets
-    left stops there (those nets unrouted): the placement is too tight, and another is tried
-    (``board_layout.SPREADS``)."""
+    ``give_up``, a board whose negotiation stalls stops there (the nets it left unrouted):
+    the placement is too tight, and another is tried (``board_layout.SPREADS``)."""
     names = sorted({pin.net for p in placed for pin in p.part.pins})
     ids = {name: k for k, name in enumerate(names)}
     grid = _grid(outline, placed, list(holes), ids)
     jobs = _jobs(grid, placed, ids, power, plane)
     negotiated = negotiate(grid, [j for j in jobs if not j.tie])
-    if give_up and negotiated.stalled and len(negotiated.left) > RIP_UP_AFTER_STALL:
+    if give_up and negotiated.stalled:
         kept = [negotiated.kept[n] for n in sorted(negotiated.kept)]
         return _tracks(kept, negotiated.left, grid, names)
     routes, failed = route_all(grid, jobs, negotiated.kept)
