@@ -5,46 +5,28 @@ wall) and of negotiated congestion (``negotiate``: it has a price) differ only i
 
 Each search first turns the grid into its net's cost map with whole-array numpy operations
 (what entering each (layer, cell) costs, infinite where another net's copper is, plus the
-grid's congestion history) and the cells where it may drop a via; the A* itself then only
-reads two flat tables. States are flat integers ``layer * cells + index``.
-
-Cells a track may use are never within two cells of the grid's border (the border cells
-are blocked), so neighbour offsets need no bounds checks.
+grid's congestion history) and the cells where it may drop a via; the A* itself
+(``astar``) then reads flat tables.
 """
 
 from __future__ import annotations
 
-import heapq
 import itertools
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy import ndimage
 
-from resolver_circuits.hardware.pcb.route_grid import (
-    BLOCKED,
-    FREE,
-    LAYERS,
-    VIA_REACH,
-    Bools,
-    Grid,
-)
+from resolver_circuits.hardware.pcb.astar import INF, Maps, State, _Search
+from resolver_circuits.hardware.pcb.route_grid import BLOCKED, FREE, LAYERS, Bools, Grid
 
-VIA_COST = 8
 BOTTOM_COST = 1
 """A bottom-layer step costs as much as a top one: the bottom is the ground plane, but the
 top pour and the vias of every ground pad stitch its pieces together, and a board whose
 signals keep to the top does not route (fully-coupled: 7 nets left at 2, 1 at 1 with
-``VIA_COST`` 8 and 1.5 times the gaps)."""
-GREED = 1.5
-"""Weight of the A* heuristic (> 1: faster, paths a little longer than the shortest)."""
+``astar.VIA_COST`` 8 and 1.5 times the gaps)."""
 SOFT_COST = 30
 """What crossing another net's track costs the blocker search."""
-INF = float("inf")
-
-State = tuple[int, int]
-"""(layer, cell index)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,22 +55,6 @@ class Route:
 def _shifted(mask: Bools, offset: int) -> Bools:
     """``out[..., i] = mask[..., i + offset]`` (wrapping: only border cells wrap, blocked)."""
     return np.roll(mask, -offset, axis=-1)
-
-
-def _box(targets: frozenset[State], nx: int) -> tuple[int, int, int, int]:
-    xs, ys = [i % nx for _, i in targets], [i // nx for _, i in targets]
-    return min(xs), max(xs), min(ys), max(ys)
-
-
-def _h(box: tuple[int, int, int, int] | None, i: int, nx: int) -> float:
-    """Weighted steps from cell ``i`` to the targets' bounding box (0 for the plane search)."""
-    if box is None:
-        return 0.0
-    iy, ix = divmod(i, nx)
-    x0, x1, y0, y1 = box
-    dx = x0 - ix if ix < x0 else (ix - x1 if ix > x1 else 0)
-    dy = y0 - iy if iy < y0 else (iy - y1 if iy > y1 else 0)
-    return GREED * (dx + dy)
 
 
 def strict_maps(grid: Grid, net: int, wide: bool, soft: bool = False) -> Maps:
@@ -126,116 +92,13 @@ def via_cells(grid: Grid, mine: Bools) -> Bools:
     return np.asarray(out & ~grid.interior.any(axis=0) & (grid.via_near == 0), dtype=np.bool_)
 
 
-@dataclass(frozen=True, slots=True)
-class Maps:
-    """What a search reads: where the net may step (``usable``), where it may drop a via,
-    and what entering each (layer, cell) costs (infinite where it may not)."""
-
-    usable: Bools
-    via: Bools
-    cost: npt.NDArray[np.float64]
-    via_cost: npt.NDArray[np.float64] | None = None
-    """What a via costs by cell (``VIA_COST`` everywhere when None)."""
-
-
-class _Search:
-    """The A* of one net on fixed maps (valid for the net's next connections as long as
-    only its own copper was added: ``commit`` keeps its via cells up to date)."""
-
-    def __init__(self, grid: Grid, net: int, wide: bool, maps: Maps) -> None:
-        self.grid, self.net, self.wide = grid, net, wide
-        n = grid.nx
-        self.cells = grid.cells
-        self.steps = (-1, 1, -n, n)
-        self.via = bytearray(maps.via.tobytes())
-        self.cost: list[float] = maps.cost.ravel().tolist()
-        vc = maps.via_cost
-        self.via_cost: list[float] = [float(VIA_COST)] * self.cells if vc is None else vc.tolist()
-        self.usable = maps.usable
-        self.passable = maps.cost < INF
-        self.via_mask = np.frombuffer(self.via, dtype=np.bool_)
-        self.labels: np.ndarray | None = None
-
-    def _components(self) -> np.ndarray:
-        """Connected components of the passable states, by flat state (front, then back): a
-        middle sheet of the via cells joins the two layers where a via may go."""
-        if self.labels is None:
-            ny, nx = self.grid.ny, self.grid.nx
-            stack = np.stack([self.passable[0], self.via_mask, self.passable[1]])
-            labels, _ = ndimage.label(stack.reshape(3, ny, nx))
-            self.labels = labels.reshape(3, -1)[[0, 2]].ravel()
-        return self.labels
-
-    def reachable(self, sources: set[State], targets: frozenset[State] | None) -> bool:
-        """Whether any path joins the sources to the targets (to a via when None)."""
-        labels = self._components()
-        cells = self.cells
-        mine = {int(labels[layer * cells + i]) for layer, i in sources} - {0}
-        if targets is None:
-            back = labels[cells:][self.via_mask]
-            return bool(mine & set(np.unique(back).tolist()))
-        return bool(mine & {int(labels[layer * cells + i]) for layer, i in targets})
-
-    def find(self, sources: set[State], targets: frozenset[State] | None) -> list[State] | None:
-        """The cheapest path from any source to any target (to the bottom layer through a
-        via when ``targets`` is None), or None (at once when none can exist)."""
-        if not self.reachable(sources, targets):
-            return None
-        cells, nx, cost, via, via_cost = (
-            self.cells,
-            self.grid.nx,
-            self.cost,
-            self.via,
-            self.via_cost,
-        )
-        box = _box(targets, nx) if targets is not None else None
-        goal = None if targets is None else {layer * cells + i for layer, i in targets}
-        best = [INF] * (LAYERS * cells)
-        came: dict[int, int] = {}
-        heap: list[tuple[float, float, int]] = []
-        for layer, i in sorted(sources):
-            s = layer * cells + i
-            best[s], came[s] = 0.0, -1
-            heapq.heappush(heap, (_h(box, i, nx), 0.0, s))
-        while heap:
-            _, g, s = heapq.heappop(heap)
-            if g != best[s]:
-                continue
-            if (s >= cells) if goal is None else (s in goal):
-                return self._trace(came, s)
-            i = s if s < cells else s - cells
-            for t in (
-                s - 1,
-                s + 1,
-                s - nx,
-                s + nx,
-                (i + cells if s < cells else i) if via[i] else -1,
-            ):
-                if t < 0 or (c := cost[t]) == INF:
-                    continue
-                ng = g + c + (via_cost[i] if t % cells == i else 0.0)
-                if ng < best[t]:
-                    best[t], came[t] = ng, s
-                    heapq.heappush(heap, (ng + _h(box, t % cells, nx), ng, t))
-        return None
-
-    def _trace(self, came: dict[int, int], end: int) -> list[State]:
-        path = [end]
-        while (prev := came[path[-1]]) >= 0:
-            path.append(prev)
-        return [divmod(s, self.cells) for s in reversed(path)]
-
-    def commit(self, path: list[State]) -> None:
-        """The path committed to the grid (``commit_path``)."""
-        self.forget_vias(commit_path(self.grid, self.net, self.wide, path))
-
-    def forget_vias(self, vias: list[int]) -> None:
-        """New vias of the net: their surroundings are no longer via cells for this search."""
-        n, r = self.grid.nx, VIA_REACH
-        for a in vias:
-            for dy, dx in itertools.product(range(-r, r + 1), repeat=2):
-                self.via[a + dy * n + dx] = 0
-            self.labels = None
+def usable(mask: Bools, states: set[State]) -> set[State]:
+    """The states where ``mask`` (by layer and cell) is true."""
+    listed = list(states)
+    if not listed:
+        return set()
+    layer, index = np.array(listed, dtype=np.int64).T
+    return {s for s, ok in zip(listed, mask[layer, index].tolist(), strict=True) if ok}
 
 
 def footprint(grid: Grid, wide: bool, path: list[State]) -> tuple[set[State], list[int]]:
@@ -282,10 +145,10 @@ def _connect(
             grid, job.net, wide, strict_maps(grid, job.net, wide)
         )
         searches[wide] = search
-        starts = {s for s in sources if search.usable[s]} if wide else sources
+        starts = usable(search.usable, sources) if wide else sources
         path = search.find(starts, targets) if starts else None
         if path is not None:
-            search.commit(path)
+            search.forget_vias(commit_path(grid, job.net, wide, path))
             for other in [k for k in searches if k != wide]:
                 del searches[other]
             return path, wide
