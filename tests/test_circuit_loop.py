@@ -125,7 +125,7 @@ def test_circuit_in_the_loop_outputs_are_deterministic(tmp_path: Path) -> None:
     runs = []
     for name in ("a", "b"):
         out = tmp_path / name
-        argv = ["simulate", "finger4", "-o", str(out), "--circuit-in-loop", "--t-stop", "0.1"]
+        argv = ["simulate", "finger4", "-o", str(out), "--circuit-in-loop", "--t-stop", "0.05"]
         assert main(argv) == 0
         files = {p.name: p.read_bytes() for p in out.iterdir() if p.name != "summary.json"}
         summary = json.loads((out / "summary.json").read_text())

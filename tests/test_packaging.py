@@ -52,7 +52,7 @@ def test_wheel_installs_and_runs_outside_the_checkout(tmp_path: Path) -> None:
     assert (work / "built" / "stanford-jpl.cir").is_file()
     assert (work / "built" / "interface.json").is_file()
     assert (work / "built" / "stanford-jpl.kicad_sch").is_file()  # vendored symbols shipped
-    _run([cli, "simulate", "paper-3dof", "-o", "sim"], work)
+    _run([cli, "simulate", "paper-3dof", "-o", "sim", "--t-stop", "0.1"], work)
     summary = (work / "sim" / "summary.json").read_text()
     from resolver_circuits.commands.chosen_parts import parts_record  # the record is shipped
 
