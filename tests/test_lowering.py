@@ -221,9 +221,9 @@ def test_equations_md_says_where_each_absolute_value_is_formed() -> None:
 
 
 @pytest.mark.slow
-def test_twelve_joints_in_one_block_build() -> None:
-    for kind in SAMPLE_KINDS:
-        _assert_sound(build(sample_spec(kind, 0, 12)))
+@pytest.mark.parametrize("kind", SAMPLE_KINDS)  # one test each, so the workers share them
+def test_twelve_joints_in_one_block_build(kind: str) -> None:
+    _assert_sound(build(sample_spec(kind, 0, 12)))
 
 
 @pytest.mark.slow
