@@ -14,44 +14,29 @@ with no pad, a pad left on no net. Exit status 1 if any netlist has an error. No
 
 from __future__ import annotations
 
-import re
 import sys
 import tempfile
 from pathlib import Path
 
 import pcbnew
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from tests.sexpr import children, sexpr  # the checkout's reader (standard library only)
+
 FOOTPRINTS = Path("/usr/share/kicad/footprints")
 
 
-def _sexp(text: str) -> list:
-    stack: list[list] = [[]]
-    for token in re.findall(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()]+', text):
-        if token == "(":
-            stack.append([])
-        elif token == ")":
-            done = stack.pop()
-            stack[-1].append(done)
-        else:
-            stack[-1].append(token[1:-1].replace('\\"', '"') if token[0] == '"' else token)
-    return stack[0][0]
-
-
-def _kids(node: list, tag: str) -> list[list]:
-    return [x for x in node if isinstance(x, list) and x and x[0] == tag]
-
-
 def _value(node: list, tag: str) -> str:
-    found = _kids(node, tag)
+    found = children(node, tag)
     return found[0][1] if found and len(found[0]) > 1 else ""
 
 
 def check(path: Path) -> list[str]:
-    netlist = _sexp(path.read_text(encoding="utf-8"))
+    netlist = sexpr(path.read_text(encoding="utf-8"))
     board = pcbnew.BOARD()
     errors: list[str] = []
     footprints = {}
-    for comp in _kids(_kids(netlist, "components")[0], "comp"):
+    for comp in children(children(netlist, "components")[0], "comp"):
         ref, fpid = _value(comp, "ref"), _value(comp, "footprint")
         lib, _, name = fpid.partition(":")
         fp = pcbnew.FootprintLoad(str(FOOTPRINTS / f"{lib}.pretty"), name)
@@ -64,10 +49,10 @@ def check(path: Path) -> list[str]:
         board.Add(fp)
         footprints[ref] = fp
     pads = 0
-    for net in _kids(_kids(netlist, "nets")[0], "net"):
+    for net in children(children(netlist, "nets")[0], "net"):
         info = pcbnew.NETINFO_ITEM(board, _value(net, "name"))
         board.Add(info)
-        for node in _kids(net, "node"):
+        for node in children(net, "node"):
             ref, pin = _value(node, "ref"), _value(node, "pin")
             found = (
                 [p for p in footprints[ref].Pads() if p.GetNumber() == pin]

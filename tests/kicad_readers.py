@@ -13,9 +13,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
-from typing import TypeAlias
 
 from kiutils.schematic import Schematic
+
+from tests.sexpr import SExpr, children, sexpr
 
 SYMBOLS = Path("/usr/share/kicad/symbols")
 FOOTPRINTS = Path("/usr/share/kicad/footprints")
@@ -194,32 +195,8 @@ def schematic_symbols(path: Path) -> list[tuple[str, str, str, str, int]]:
     return out
 
 
-_TOKEN = re.compile(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()"]+')
-SExpr: TypeAlias = str | list["SExpr"]
-
-
-def sexpr(text: str) -> SExpr:
-    """The first S-expression of ``text`` as nested lists of atoms (quoted strings unquoted):
-    a generic reader of KiCad's file syntax, nothing in it knows a netlist."""
-    stack: list[list[SExpr]] = [[]]
-    for token in _TOKEN.findall(text):
-        if token == "(":
-            stack.append([])
-        elif token == ")":
-            done = stack.pop()
-            stack[-1].append(done)
-        else:
-            atom = token[1:-1].replace('\\"', '"') if token.startswith('"') else token
-            stack[-1].append(atom)
-    return stack[0][0]
-
-
-def _children(node: SExpr, head: str) -> list[list[SExpr]]:
-    return [c for c in node if isinstance(c, list) and c and c[0] == head]
-
-
 def _atom(node: SExpr, head: str) -> str:
-    (child,) = _children(node, head)
+    (child,) = children(node, head)
     value = child[1]
     assert isinstance(value, str)
     return value
@@ -247,8 +224,8 @@ class KicadNetlist:
 
 def _fields(component: SExpr) -> dict[str, str]:
     out: dict[str, str] = {}
-    for block in _children(component, "fields"):
-        for field in _children(block, "field"):
+    for block in children(component, "fields"):
+        for field in children(block, "field"):
             value = field[2] if len(field) > 2 else ""
             assert isinstance(value, str)
             out[_atom(field, "name")] = value
@@ -261,11 +238,11 @@ def read_kicad_netlist(text: str) -> KicadNetlist:
     that reads hundreds of boards cannot afford; ``tests/test_kicad.py`` checks that the two
     agree on a built-in."""
     root = sexpr(text)
-    (components,) = _children(root, "components")
-    (nets,) = _children(root, "nets")
+    (components,) = children(root, "components")
+    (nets,) = children(root, "nets")
     parts = tuple(
         NetlistPart(_atom(c, "ref"), _atom(c, "value"), _fields(c))
-        for c in _children(components, "comp")
+        for c in children(components, "comp")
     )
     return KicadNetlist(
         parts,
@@ -273,9 +250,9 @@ def read_kicad_netlist(text: str) -> KicadNetlist:
             NetlistNet(
                 _atom(n, "code"),
                 _atom(n, "name"),
-                tuple((_atom(p, "ref"), _atom(p, "pin")) for p in _children(n, "node")),
+                tuple((_atom(p, "ref"), _atom(p, "pin")) for p in children(n, "node")),
             )
-            for n in _children(nets, "net")
+            for n in children(nets, "net")
         ),
     )
 
