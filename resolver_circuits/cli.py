@@ -6,6 +6,7 @@ Every failure the user can fix prints one line on stderr and exits with status 2
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from collections.abc import Callable, Sequence
 
@@ -28,7 +29,11 @@ EXIT_USAGE = 2
 SUBCOMMANDS = (derive, check, build, validate, demo, simulate, importer, replay, codegen, compare)
 
 
+@functools.cache
 def build_parser() -> argparse.ArgumentParser:
+    """The whole command line's parser, built once per process (about 150 options: 30 ms,
+    which the in-process callers, tests and ``demo``, would otherwise pay on every call).
+    Parsing leaves it unchanged: no option has a mutable default."""
     parser = arguments.ArgumentParser(
         prog="resolver-circuits",
         description="Derive Lee & Tsai torque resolvers and compile them into op-amp circuits.",

@@ -312,3 +312,25 @@ def test_validate_needs_a_positive_point_count(
         status, out, err, [f"--points is {points}", "expected a number in 1..1e+06 points"]
     )
     assert not out_dir.exists()
+
+
+def test_the_shared_parser_has_no_mutable_default_to_carry_between_calls() -> None:
+    """``build_parser`` is built once per process, so a list or dict default that one call
+    appended to would reach the next call."""
+    import argparse
+
+    from resolver_circuits.cli import build_parser
+
+    parsers, visited, found = [build_parser()], 0, []
+    while parsers:
+        parser = parsers.pop()
+        visited += 1
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                parsers.extend(action.choices.values())
+            elif isinstance(action.default, list | dict | set):
+                found.append(f"{parser.prog} {action.dest}")
+    assert visited > 10 and not found, found  # every subcommand's parser was read
+    first = build_parser().parse_args(["derive", "one-dof"])
+    again = build_parser().parse_args(["derive", "one-dof"])
+    assert vars(first) == vars(again)

@@ -12,6 +12,7 @@ by joint name and is kept in :class:`Manipulator`.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -160,8 +161,16 @@ def dynamics_terms(
     mujoco.mj_fwdVelocity(model, data)
     full = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, full)
-    index = np.asarray(manip.dof_index)
-    return full[np.ix_(index, index)], np.array(data.qfrc_bias[index] - data.qfrc_passive[index])
+    rows, columns = _block(manip.dof_index)
+    index = columns[0]
+    return full[rows, columns], np.array(data.qfrc_bias[index] - data.qfrc_passive[index])
+
+
+@functools.cache
+def _block(dof_index: tuple[int, ...]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``np.ix_`` of the joints' dofs, once per manipulator (the closed loop asks every step)."""
+    rows, columns = np.ix_(dof_index, dof_index)
+    return rows, columns
 
 
 def mass_matrix(manip: Manipulator, theta_rad: FloatArray) -> FloatArray:

@@ -163,11 +163,9 @@ def tendon_jacobian(model: Any, data: Any) -> FloatArray:
         nnz, adr, col = data.ten_J_rownnz, data.ten_J_rowadr, data.ten_J_colind
     else:
         return np.array(data.ten_J, dtype=np.float64).reshape(model.ntendon, model.nv)
-    values, columns = np.ravel(data.ten_J), np.ravel(col)
     out = np.zeros((model.ntendon, model.nv))
-    for i in range(model.ntendon):
-        start, count = int(adr[i]), int(nnz[i])
-        out[i, columns[start : start + count]] = values[start : start + count]
+    if model.ntendon and model.nv:
+        mujoco.mju_sparse2dense(out, np.ravel(data.ten_J), nnz, adr, np.ravel(col))
     return out
 
 

@@ -28,6 +28,8 @@ MAX_GRID = 41
 MAX_CORNER_JOINTS = 10
 INTERIOR_TORQUES = 256
 SEED = 0
+#: Samples whose errors are computed together (about 10 MB of errors at 1,280 torques).
+SWEEP_CHUNK = 128
 #: Moment arms below this fraction of the largest are MuJoCo's round-off (left out).
 ZERO_FRACTION = 1e-9
 
@@ -104,14 +106,15 @@ def _sweep(
     tau = torque_samples(max_torque_nm)
     forces = tensions(tau, 0.0)
     scale = 100.0 / np.asarray(max_torque_nm, dtype=np.float64)
-    arms = np.empty((len(samples), *jacobian(samples[0]).shape))
+    arms = np.stack([jacobian(q) for q in samples])
     worst, at_sample, at_joint = 0.0, 0, 0
-    for s, q in enumerate(samples):
-        arms[s] = jacobian(q)
-        error = np.abs(-forces @ arms[s] - tau) * scale
+    for start in range(0, len(samples), SWEEP_CHUNK):  # (chunk, T, n) errors at a time
+        error = np.abs(-(forces @ arms[start : start + SWEEP_CHUNK]) - tau)
+        error *= scale
         k = int(np.argmax(error))
         if error.flat[k] > worst:
-            worst, at_sample, at_joint = float(error.flat[k]), s, k % tau.shape[1]
+            s, _, joint = np.unravel_index(k, error.shape)
+            worst, at_sample, at_joint = float(error.flat[k]), start + int(s), int(joint)
     return arms, worst, at_sample, at_joint
 
 
