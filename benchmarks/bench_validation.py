@@ -3,7 +3,9 @@
 Goal (issue 3): 10,000 DC points of a 3-DOF circuit validated in <= 10 s on 2 cores. The
 baseline in the same run is the per-point cost of solving points one `.op` at a time
 (``chunk_size=1`` on one worker, 200 points), so the table shows what the sweep-continuation
-method (sorted points, one `.dc` sweep per 500-point chunk, 2 workers) buys.
+method (sorted points, one `.dc` sweep per 500-point chunk, 2 workers) buys. A second baseline
+is the same sweep with the shipped netlist's model, whose input stage is a ``tanh``
+(``validate`` sweeps the DC form, ``spice.models.dc_model``, since issue 16's last stop).
 
 Run: ``.venv/bin/python benchmarks/bench_validation.py`` (``--points`` to change the count).
 """
@@ -14,9 +16,9 @@ import argparse
 import time
 from dataclasses import replace
 
-from resolver_circuits.circuit.compile import build
+from resolver_circuits.circuit.compile import Build, build
 from resolver_circuits.spec import builtin
-from resolver_circuits.spice.netlist import build_netlist
+from resolver_circuits.spice.netlist import build_netlist, probed_interface, write_netlist
 from resolver_circuits.spice.runner import operating_points
 from resolver_circuits.validation.dc import validate
 from resolver_circuits.validation.points import validation_points
@@ -36,15 +38,27 @@ def baseline_seconds_per_point(name: str, model: str, count: int = 200) -> float
     return (time.perf_counter() - started) / count
 
 
+def shipped_model_seconds(result: Build, count: int) -> float:
+    """The validation's DC sweep (same points, chunks, workers) on the shipped netlist."""
+    circuit, iface = result.circuit, probed_interface(result.circuit)
+    box = result.request.max_torque_nm
+    points = validation_points(result.resolver, box, circuit.max_bias_n, count)
+    volts = iface.input_volts(points.tau, points.bias)
+    started = time.perf_counter()
+    operating_points(write_netlist(circuit, probes=True), iface, volts, workers=2)
+    return time.perf_counter() - started
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=10_000)
     args = parser.parse_args()
     print(
         "| structure | model | points | max error (% FS) | validation wall time (s) "
-        "| per point (ms) | one .op per point (ms) | speed-up | goal <= 10 s |"
+        "| per point (ms) | one .op per point (ms) | speed-up | goal <= 10 s "
+        "| DC sweep (s) | shipped model's sweep (s) | ratio |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name in STRUCTURES:
         for model in ("tl07x", "ideal", "opa2277"):
             spec = builtin(name)
@@ -55,10 +69,12 @@ def main() -> None:
             per_point = wall / validation.metrics.points
             base = baseline_seconds_per_point(name, model)
             met = "met" if wall * 10_000 / args.points <= 10.0 else "MISSED"
+            sweep, shipped = validation.seconds["dc"], shipped_model_seconds(result, args.points)
             print(
                 f"| {name} | {model} | {validation.metrics.points} "
                 f"| {validation.metrics.max_abs_error_pct_fs:.4f} | {wall:.2f} | "
-                f"{per_point * 1e3:.3f} | {base * 1e3:.2f} | {base / per_point:.0f}x | {met} |"
+                f"{per_point * 1e3:.3f} | {base * 1e3:.2f} | {base / per_point:.0f}x | {met} "
+                f"| {sweep:.2f} | {shipped:.2f} | {shipped / sweep:.1f}x |"
             )
 
 

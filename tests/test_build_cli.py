@@ -97,3 +97,19 @@ def test_a_forced_grade_is_checked_against_the_temperature_range(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "rated 0..70 C, not 0..150 C" in err[0]
     assert not out.exists()
+
+
+@pytest.mark.spice
+def test_the_ideal_model_builds_and_validates_with_no_limits_in_its_documents(
+    tmp_path: Path,
+) -> None:
+    """``--opamp ideal`` has no output-current or swing limit: ``circuit.json`` says null
+    (JSON has no infinity) instead of failing to write, in ``build`` and in ``validate``."""
+    import json
+
+    assert main(["build", "one-dof", "-o", str(tmp_path / "b"), "--opamp", "ideal"]) == 0
+    loads = json.loads((tmp_path / "b" / "circuit.json").read_text(encoding="utf-8"))["loads"]
+    assert loads["outputs"] and all(x["current_limit_a"] is None for x in loads["outputs"])
+    argv = ["validate", "one-dof", "-o", str(tmp_path / "v"), "--opamp", "ideal"]
+    assert main([*argv, "--dc-only", "--points", "200", "--no-progress"]) == 0
+    assert (tmp_path / "v" / "circuit.json").is_file()

@@ -11,7 +11,7 @@ import pytest
 from resolver_circuits.circuit.compile import Build, build
 from resolver_circuits.parts.opamps import OPAMP_NAMES
 from resolver_circuits.spec import BUILTINS, Spec, builtin
-from resolver_circuits.spice.models import opamp_model
+from resolver_circuits.spice.models import dc_model
 from resolver_circuits.spice.netlist import build_netlist, write_netlist
 from resolver_circuits.spice.runner import NgspiceSession, operating_points
 from resolver_circuits.validation.points import Points, validation_points
@@ -46,8 +46,7 @@ def dc_netlist(result: Build) -> str:
     steps need about a fifteenth of the time on an eight-joint board."""
     if not result.circuit.family.is_ideal:
         return build_netlist(result)
-    model = replace(opamp_model(result.circuit.family), dc_only=True)
-    return write_netlist(result.circuit, model=model)
+    return write_netlist(result.circuit, model=dc_model(result.circuit.family))
 
 
 def _points(result: Build, count: int) -> Points:
@@ -89,17 +88,20 @@ def test_paper_circuits_meet_the_dc_goals(name: str, model: str, session: Ngspic
     assert dc_error_pct_fs(result, session) <= NOMINAL_DC_PCT_FS[model]
 
 
-def test_the_ideal_models_dc_form_gives_the_same_operating_points(
-    session: NgspiceSession,
+@pytest.mark.parametrize("opamp", ["ideal", "tl07x"])
+def test_the_dc_model_gives_the_shipped_models_operating_points(
+    opamp: str, session: NgspiceSession
 ) -> None:
-    """``dc_netlist``'s linear input stage against the shipped ideal model's ``tanh``: the
-    same operating points on a five-joint real structure (T-networks, folded nodes)."""
+    """``dc_model``'s linear input stage (``dc_netlist`` here, ``validate``'s DC sweep) against
+    the shipped model's ``tanh``: the same operating points on a five-joint real structure
+    (T-networks, folded nodes), with the ideal model and with a TL07x-class one."""
     spec = sample_spec("real", 1, 5)
-    result = build(spec, options=replace(spec.circuit, opamp="ideal"))
+    result = build(spec, options=replace(spec.circuit, opamp=opamp))
     volts, iface = _input_v(result, _points(result, 60)), result.circuit.interface
+    linear_netlist = write_netlist(result.circuit, model=dc_model(result.circuit.family))
     shipped = operating_points(build_netlist(result), iface, volts, session=session)
-    linear = operating_points(dc_netlist(result), iface, volts, session=session)
-    assert dc_netlist(result) != build_netlist(result)
+    linear = operating_points(linear_netlist, iface, volts, session=session)
+    assert linear_netlist != build_netlist(result)
     for pin, v in shipped.items():
         assert np.max(np.abs(linear[pin] - v)) < 1e-7, pin
 

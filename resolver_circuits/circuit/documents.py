@@ -31,6 +31,11 @@ def _round(x: float) -> float:
     return float(f"{x:.6g}")
 
 
+def _limit(x: float) -> float | None:
+    """A limit for JSON: null where there is none (the ideal model's infinite ones)."""
+    return _round(x) if math.isfinite(x) else None
+
+
 def _circuit_document(result: Build) -> dict[str, Any]:
     c, o = result.circuit, result.circuit.options
     summary = c.summary
@@ -179,11 +184,11 @@ def _loads_document(result: Build) -> dict[str, Any]:
                 "stage": x.stage,
                 "section": x.section,
                 "net": x.net,
-                "load_ohm": _round(x.load_ohm),
+                "load_ohm": _limit(x.load_ohm),
                 "peak_current_a": _round(x.peak_current_a),
                 "required_swing_v": _round(x.required_swing_v),
-                "guaranteed_swing_v": _round(x.guaranteed_swing_v),
-                "current_limit_a": _round(x.current_limit_a),
+                "guaranteed_swing_v": _limit(x.guaranteed_swing_v),
+                "current_limit_a": _limit(x.current_limit_a),
                 "within_guarantee": x.ok,
             }
             for x in result.loads

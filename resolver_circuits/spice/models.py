@@ -42,6 +42,7 @@ from resolver_circuits.parts.types import OpAmpFamily
 
 __all__ = [
     "OpAmpModel",
+    "dc_model",
     "diode_model_text",
     "limit_model",
     "opamp_model",
@@ -228,6 +229,16 @@ def opamp_model(family: OpAmpFamily) -> OpAmpModel:
         output_resistance_ohm=family.output_resistance_ohm,
         input_resistance_ohm=family.input_resistance_ohm,
     )
+
+
+def dc_model(family: OpAmpFamily) -> OpAmpModel:
+    """The typical model of a family for DC sweeps: ``opamp_model`` with its input stage a
+    linear transconductance (``dc_only``). Every loop of a board is closed at a converged DC
+    point (a rectifier's second diode closes it when the first is off), so the inputs are
+    microvolts apart, where the ``tanh`` is linear, and the operating points agree (within 10 nV
+    on a five-joint board: ``tests/test_circuit_spice.py``). ngspice's Newton steps need far
+    fewer iterations: the ideal model's ``tanh`` saturates at 10 uV."""
+    return replace(opamp_model(family), dc_only=True)
 
 
 def limit_model(family: OpAmpFamily) -> OpAmpModel:

@@ -14,6 +14,7 @@ import numpy as np
 
 from resolver_circuits.circuit.compile import Build
 from resolver_circuits.circuit.interface import BIAS_PIN, Interface
+from resolver_circuits.spice.models import dc_model
 from resolver_circuits.spice.netlist import probe_nets, probed_interface, write_netlist
 from resolver_circuits.spice.runner import NgspiceSession, bandwidths, operating_points, transient
 from resolver_circuits.validation.points import DcMetrics, Points, dc_metrics, validation_points
@@ -40,10 +41,15 @@ class Validation:
 def validate(
     result: Build, count: int = 10_000, seed: int = 0, dynamics: bool = True
 ) -> Validation:
-    """DC over the torque box (and, with ``dynamics``, bandwidth and step settling)."""
+    """DC over the torque box (and, with ``dynamics``, bandwidth and step settling).
+
+    The DC sweep runs the family's typical model in its DC form (``spice.models.dc_model``:
+    the same operating points, fewer Newton steps); the bandwidth and settling transients run
+    the shipped netlist's model, whose input stage limits the slew rate."""
 
     circuit = result.circuit
     netlist = write_netlist(circuit, probes=True)
+    dc_netlist = write_netlist(circuit, probes=True, model=dc_model(circuit.family))
     iface = probed_interface(circuit)
     points = validation_points(
         result.resolver, result.request.max_torque_nm, circuit.max_bias_n, count, seed
@@ -51,7 +57,7 @@ def validate(
     started = time.perf_counter()
     with NgspiceSession(workers=2, timeout_s=600.0) as session:
         out = operating_points(
-            netlist, iface, iface.input_volts(points.tau, points.bias), session=session
+            dc_netlist, iface, iface.input_volts(points.tau, points.bias), session=session
         )
         dc_seconds = time.perf_counter() - started
         bandwidth, settling = ({}, {})
