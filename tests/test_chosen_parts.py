@@ -1,6 +1,7 @@
-"""The parts ``simulate`` and ``replay`` use: by default those ``build`` chooses (from the parts
-record for a recorded request, else by running the choice), ``--parts-from`` a build's, or
-forced; all without ngspice here (the record is checked in test_generated.py)."""
+"""The parts ``simulate``, ``replay`` and ``validate`` use: by default those ``build``
+chooses (from the parts record for a recorded request, else by running the choice),
+``--parts-from`` a build's, or forced; all without ngspice here but for one validate run (the
+record is checked in test_generated.py)."""
 
 from __future__ import annotations
 
@@ -154,3 +155,33 @@ def test_a_broken_record_is_one_line(text: str) -> None:
     with pytest.raises(CircuitError, match="is not a parts record") as raised:
         PartsRecord.from_json(text, "parts_chosen.json")
     assert "\n" not in str(raised.value)
+
+
+@pytest.mark.spice
+def test_validate_checks_the_parts_build_chooses_or_a_build_folders(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``validate SPEC`` validates the board ``build SPEC`` writes (the record's parts here),
+    ``--parts-from`` a build folder's; one line on stderr says which."""
+    entry = parts_record().entry("one-dof")
+    folder = _build_folder(tmp_path, "TL074BC", "thin-0.1-10")
+    runs = {"default": ([], entry.parts), "folder": (["--parts-from", str(folder)], None)}
+    for label, (extra, parts) in runs.items():
+        out = tmp_path / label
+        argv = ["validate", "one-dof", "-o", str(out), "--points", "40", "--dc-only", *extra]
+        assert main(argv) == 0, label
+        metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+        err = capsys.readouterr().err
+        grade = parts.grade if parts is not None else "TL074BC"
+        assert metrics["grade"] == grade, label
+        assert f"validate: parts: {grade} + " in err, err
+
+
+def test_validate_takes_one_source_of_parts(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["validate", "one-dof", "-o", str(tmp_path / "out"), "--parts-from", str(tmp_path)]
+    assert main([*argv, "--grade", "TL074C"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--parts-from takes a build's parts" in err
+    assert not (tmp_path / "out").exists()

@@ -1,5 +1,10 @@
 """``resolver-circuits validate SPEC -o DIR``: the circuit in ngspice against the resolver.
 
+By default it validates the board ``build SPEC`` writes: the parts its part choice picks
+(``commands.chosen_parts.default_parts``: the committed record for the built-ins, else the
+choice itself; one line says which). ``--parts-from DIR`` takes a build folder's parts;
+``--opamp``, ``--grade`` and ``--resistors`` force them.
+
 With ``--monte-carlo N``: the cheapest listed parts whose boards meet ``--error-goal`` at a
 99% yield (``validation.choose``), the worst-case bound and the ranking of what dominates
 (``validation.sensitivity``); unless ``--dc-only``, the zero-crossing transients
@@ -13,7 +18,7 @@ import sys
 from typing import Any
 
 from resolver_circuits.circuit.compile import Build, build
-from resolver_circuits.circuit.options import Lowering
+from resolver_circuits.circuit.options import CircuitOptions, Lowering
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.artifacts import text_files
 from resolver_circuits.commands.boards import (
@@ -21,12 +26,13 @@ from resolver_circuits.commands.boards import (
     board_options,
     board_study,
 )
+from resolver_circuits.commands.chosen_parts import default_parts, parts_from
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.core.input_ranges import DC_POINTS
 from resolver_circuits.errors import InputError
 from resolver_circuits.jsontext import json_text
 from resolver_circuits.parts.opamps import OPAMP_NAMES, opamp
-from resolver_circuits.spec import resolve_spec
+from resolver_circuits.spec import Spec, resolve_spec
 from resolver_circuits.spice.runner import NgspiceSession
 from resolver_circuits.validation.assessment import Assessment
 from resolver_circuits.validation.choose import Choice, Study, choose_parts
@@ -35,6 +41,7 @@ from resolver_circuits.validation.dc import validate
 from resolver_circuits.validation.draws import BoardSetup
 from resolver_circuits.validation.metrics import ValidationMetrics
 from resolver_circuits.validation.montecarlo import bench_of
+from resolver_circuits.validation.picked_parts import ChosenParts
 from resolver_circuits.validation.report import validation_files
 from resolver_circuits.validation.sensitivity import worst_case
 
@@ -45,7 +52,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser("validate", help="DC and dynamic validation of the circuit in ngspice")
     p.add_argument("spec", help=SPEC_HELP)
     p.add_argument("-o", "--output", required=True, help="output folder")
-    p.add_argument("--opamp", choices=OPAMP_NAMES, help="op-amp model (default: spec or tl07x)")
+    p.add_argument(
+        "--opamp", choices=OPAMP_NAMES, help="op-amp model (default: the parts build chooses)"
+    )
     p.add_argument(
         "--lowering",
         choices=[m.value for m in Lowering],
@@ -57,6 +66,12 @@ def register(sub: Any) -> None:
     p.add_argument("--tree", help="force the tree, e.g. '((1,2),(3,4))'")
     p.add_argument("--dc-only", action="store_true", help="skip bandwidth, settling, transients")
     p.add_argument("--worst-case", action="store_true", help="the linearised worst-case bound")
+    p.add_argument(
+        "--parts-from",
+        metavar="DIR",
+        help="validate with the parts (op-amp grade, resistor family) of this build folder or "
+        "its circuit.json (default: the parts build chooses for the spec)",
+    )
     add_board_arguments(p, draws_default=0)
     p.set_defaults(run=run)
 
@@ -65,11 +80,33 @@ def _progress(message: str) -> None:
     print(f"validate: {message}", file=sys.stderr, flush=True)
 
 
+def _parts(
+    args: argparse.Namespace, study: Study, spec: Spec, options: CircuitOptions
+) -> CircuitOptions:
+    """The options with the parts to validate: those ``build SPEC`` chooses, unless forced
+    (``--opamp``, ``--grade``, ``--resistors``), taken from a build (``--parts-from``), or
+    chosen here (``--monte-carlo N``)."""
+    forced = args.opamp is not None or args.grade is not None or args.resistors is not None
+    if args.parts_from is not None:
+        if forced or study.draws > 0:
+            raise InputError(
+                "--parts-from takes a build's parts; give it without --opamp, --grade, "
+                "--resistors and --monte-carlo"
+            )
+        chosen, line = parts_from(args.parts_from, spec)
+    elif forced or study.draws > 0:
+        return options
+    else:
+        chosen, line = default_parts(spec, report=_progress)
+    _progress(line)
+    return ChosenParts.of(chosen).options(options)
+
+
 def _chosen(
-    args: argparse.Namespace, study: Study, spec: Any, options: Any
+    args: argparse.Namespace, study: Study, spec: Spec, options: CircuitOptions
 ) -> tuple[Build, Choice | None]:
     if study.draws == 0:
-        return build(spec, tree=args.tree, options=options), None
+        return build(spec, tree=args.tree, options=_parts(args, study, spec, options)), None
     if opamp(options.opamp).is_ideal:
         raise InputError("--monte-carlo draws boards of orderable parts; --opamp ideal has none")
     forced = options.opamp_grade if args.grade else None
