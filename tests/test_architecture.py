@@ -100,15 +100,21 @@ def _trees() -> tuple[tuple[Path, ast.Module], ...]:
     return tuple((p, ast.parse(p.read_text(encoding="utf-8"))) for p in paths)
 
 
+@functools.cache
+def _walk(path: Path) -> tuple[ast.AST, ...]:
+    """Every node of a module's tree (``ast.walk``), listed once for all the tests here."""
+    return tuple(ast.walk(dict(_trees())[path]))
+
+
 def _package_imports() -> dict[str, set[str]]:
     """Top-level unit (package or module) -> the units it imports, from the code's own
     import statements (``ast``), lazy imports included."""
     root = ROOT / "resolver_circuits"
     edges: dict[str, set[str]] = {}
-    for path, tree in _trees():
+    for path, _ in _trees():
         parts = path.relative_to(root).parts
         source = parts[0] if len(parts) > 1 else parts[0].removesuffix(".py")
-        for node in ast.walk(tree):
+        for node in _walk(path):
             names: list[str] = []
             if isinstance(node, ast.ImportFrom) and node.module:
                 names = [node.module]
@@ -162,10 +168,10 @@ def test_no_two_modules_share_a_name() -> None:
 
 
 def test_only_the_compile_chain_calls_the_lowering() -> None:
-    for path, tree in _trees():
+    for path, _ in _trees():
         if path.name in ("compile.py", "lower.py"):
             continue
-        for node in ast.walk(tree):
+        for node in _walk(path):
             if (
                 isinstance(node, ast.ImportFrom)
                 and node.module == "resolver_circuits.circuit.realisation.lower"
@@ -175,10 +181,10 @@ def test_only_the_compile_chain_calls_the_lowering() -> None:
 
 
 def test_every_json_document_goes_through_the_one_writer() -> None:
-    for path, tree in _trees():
+    for path, _ in _trees():
         if path.name == "jsontext.py":
             continue
-        for node in ast.walk(tree):
+        for node in _walk(path):
             if isinstance(node, ast.Attribute) and node.attr in ("dumps", "dump"):
                 owner = node.value
                 assert not (isinstance(owner, ast.Name) and owner.id == "json"), (
@@ -207,7 +213,7 @@ def test_package_imports_are_at_the_top_and_no_two_modules_import_each_other() -
     edges: dict[str, set[str]] = {}
     for path, tree in _trees():
         top = {id(n) for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)}
-        for node in ast.walk(tree):
+        for node in _walk(path):
             if isinstance(node, ast.Import | ast.ImportFrom) and _imported_modules(node, known):
                 assert id(node) in top, f"{path}:{node.lineno}: import the package at the top"
                 edges.setdefault(_module_name(path), set()).update(
