@@ -107,7 +107,7 @@ def test_outputs_are_deterministic_and_no_circuit_gives_null(tmp_path: Path) -> 
 
 def test_structure_override(tmp_path: Path) -> None:
     out = tmp_path / "pt"
-    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.2"]
+    argv = ["simulate", "paper-3dof", "-o", str(out), "--t-stop", "0.05"]
     assert main([*argv, "--structure", "pseudo-triangular", "--opamp", "behavioral"]) == 0
     data = summary(out)
     assert data["tree"] == "(((f1,f2),f3),f4)"

@@ -235,9 +235,10 @@ def dc_model(family: OpAmpFamily) -> OpAmpModel:
     """The typical model of a family for DC sweeps: ``opamp_model`` with its input stage a
     linear transconductance (``dc_only``). Every loop of a board is closed at a converged DC
     point (a rectifier's second diode closes it when the first is off), so the inputs are
-    microvolts apart, where the ``tanh`` is linear, and the operating points agree (within 10 nV
-    on a five-joint board: ``tests/test_circuit_spice.py``). ngspice's Newton steps need far
-    fewer iterations: the ideal model's ``tanh`` saturates at 10 uV."""
+    microvolts apart, where the ``tanh`` is linear, and the operating points agree (within
+    0.1 uV on a five-joint board with the ideal and a TL07x-class model:
+    ``tests/test_circuit_spice.py``). ngspice's Newton steps need fewer iterations, most of all
+    with the ideal model, whose ``tanh`` saturates at 10 uV."""
     return replace(opamp_model(family), dc_only=True)
 
 
