@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from resolver_circuits.cli import main
+from resolver_circuits.commands.chosen_parts import parts_record
 
 
 @pytest.mark.parametrize(
@@ -65,6 +67,8 @@ def test_compare_writes_the_report_and_answers(
     assert digital["delay_s"] == pytest.approx(1.5e-4)
     assert 0 < digital["dc_worst_pct_fs"] < 0.25  # 12-bit converters meet the DC goal
     assert board["error_is"] == "nominal board" and board["sweep"]
+    recorded = parts_record().entry("one-dof").parts  # the board build writes
+    assert board["parts"] == f"{recorded.grade}, {recorded.resistors}"
     # at 10 kHz with one sample of latency the chain misses 0.25% FS long before 100 Hz
     assert digital["first_missed_hz"] is not None and digital["first_missed_hz"] < 100
     assert document["verdict"].startswith("build the analog board") is board["passes"]
@@ -74,3 +78,14 @@ def test_compare_writes_the_report_and_answers(
     assert 0 < along["board_max_error_pct_fs"] < along["digital_max_error_pct_fs"]
     assert (out / "report.md").read_text(encoding="utf-8").startswith("# one-dof")
     assert (out / "compare.svg").read_bytes().startswith(b"<?xml")
+
+
+@pytest.mark.spice
+def test_compare_honours_a_forced_grade(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["compare", "one-dof", "-o", str(tmp_path / "out"), "--monte-carlo", "0"]
+    with warnings.catch_warnings():  # a figure without a sweep warns of nothing
+        warnings.simplefilter("error")
+        assert main([*argv, "--bandwidth-hz", "0", "--no-progress", "--grade", "TL074BC"]) == 0
+    capsys.readouterr()
+    document = json.loads((tmp_path / "out" / "compare.json").read_text(encoding="utf-8"))
+    assert document["board"]["parts"].startswith("TL074BC, ")

@@ -1,10 +1,11 @@
 """``resolver-circuits compare SPEC -o DIR``: the analog board against the digital chain.
 
 The digital chain (ADC, the generated C compiled by the system compiler, DAC, sample-and-hold;
-``codegen.chain``) and the board (the part choice and its Monte Carlo p99 in ngspice, as
-``build`` makes them, or the nominal board with ``--monte-carlo 0``) are put through the same
-DC points and zero-crossing waveforms; ``compare.json``, ``report.md`` and ``compare.svg`` say
-which one meets the goal up to the bandwidth.
+``codegen.chain``) and the board ``build SPEC`` writes (the parts its part choice picks,
+``commands.chosen_parts.default_parts``, unless ``--opamp``, ``--grade`` or ``--resistors``
+force them; their Monte Carlo p99 in ngspice, or the nominal board with ``--monte-carlo 0``)
+are put through the same DC points and zero-crossing waveforms; ``compare.json``,
+``report.md`` and ``compare.svg`` say which one meets the goal up to the bandwidth.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from resolver_circuits.codegen.native import find_compiler
 from resolver_circuits.codegen.numeric import TYPE_NAMES, parse_type
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.boards import add_board_arguments, board_options, board_study
+from resolver_circuits.commands.chosen_parts import default_parts
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.core.input_ranges import BIAS_N, RATE_HZ
 from resolver_circuits.core.resolver import derive
@@ -43,6 +45,7 @@ from resolver_circuits.validation.comparison import (
 )
 from resolver_circuits.validation.comparison_plot import comparison_svg
 from resolver_circuits.validation.crossings import ZeroCrossings, zero_crossings
+from resolver_circuits.validation.picked_parts import ChosenParts
 from resolver_circuits.validation.replay import replay
 from resolver_circuits.validation.torque_log import TorqueLog, parse_torque_log
 
@@ -63,7 +66,9 @@ def register(sub: Any) -> None:
         "--torques", help="also replay this torque log (CSV as for replay) through both chains"
     )
     p.add_argument("--bias", type=float, default=0.0, help="bias in N when the log has none")
-    p.add_argument("--opamp", choices=OPAMP_NAMES, help="op-amp model (default: spec or tl07x)")
+    p.add_argument(
+        "--opamp", choices=OPAMP_NAMES, help="op-amp model (default: the parts build chooses)"
+    )
     add_board_arguments(p, draws_default=DRAWS)
     p.set_defaults(run=run)
 
@@ -106,13 +111,41 @@ def _sweep(crossings: ZeroCrossings | None) -> tuple[SweepPoint, ...]:
     )
 
 
+Forced = tuple[str | None, str | None, str | None]
+"""The op-amp family, grade and resistor family the command line forces (None: free)."""
+
+
+def forced_parts(args: argparse.Namespace, options: CircuitOptions) -> Forced:
+    """What ``--opamp``, ``--grade`` and ``--resistors`` force (``board_options`` read them)."""
+    family = options.opamp if (args.grade or args.opamp) else None
+    grade = options.opamp_grade if args.grade else None
+    return family, grade, options.resistors.key if args.resistors else None
+
+
 def board_side(
-    spec: Spec, study: Study, options: CircuitOptions, tree: str | None
+    spec: Spec, study: Study, options: CircuitOptions, tree: str | None, forced: Forced
 ) -> tuple[BoardSide, Build]:
-    """The chosen board's p99 (or the nominal board's error) and its zero-crossing sweep."""
+    """The board ``build SPEC`` writes (its chosen parts, one line says which; or the parts
+    ``forced``): its Monte Carlo p99 (or the nominal board's error) and zero-crossing sweep."""
     draws, crossings = 0, None
-    if study.draws > 0 and not opamp(options.opamp).is_ideal:
-        trial = choose_parts(spec, study, tree, options, report=_progress).best
+    ideal = opamp(options.opamp).is_ideal
+    if not any(forced) and not ideal:
+        chosen, line = default_parts(spec, report=_progress)
+        _progress(line)
+        parts = ChosenParts.of(chosen)
+        options, forced = parts.options(options), (parts.opamp, parts.grade, parts.resistors)
+    if study.draws > 0 and not ideal:
+        family, grade, resistors = forced
+        trial = choose_parts(
+            spec,
+            study,
+            tree,
+            options,
+            opamp=family,
+            grade=grade,
+            resistors=resistors,
+            report=_progress,
+        ).best
         result, crossings = trial.build, trial.crossings
         draws = trial.monte_carlo.draws if trial.monte_carlo else 0
         error = trial.monte_carlo.percentile(99.0) if trial.monte_carlo else math.nan
@@ -156,7 +189,7 @@ def run(args: argparse.Namespace) -> int:
     chain = DigitalChain(resolver, spec.max_torque_nm, chain_options, bias_n, compiler)
     try:
         digital = chain_metrics(chain, study.bandwidth_hz, options.error_goal_pct_fs)
-        board, result = board_side(spec, study, options, args.tree)
+        board, result = board_side(spec, study, options, args.tree, forced_parts(args, options))
         log_errors = _log_errors(log, chain, spec, result) if log is not None else None
     finally:
         chain.close()

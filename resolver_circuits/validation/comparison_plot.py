@@ -27,7 +27,13 @@ def comparison_svg(c: Comparison) -> bytes:
             label="analog board",
         )
     ax.axhline(c.goal_pct_fs, color="k", linestyle="--", label=f"goal {c.goal_pct_fs:g}% FS")
-    ax.axvline(c.bandwidth_hz, color="grey", linestyle=":", label="bandwidth")
+    if c.bandwidth_hz > 0:
+        ax.axvline(c.bandwidth_hz, color="grey", linestyle=":", label="bandwidth")
+    if not digital and not c.board.sweep:  # --bandwidth-hz 0: no frequency was swept
+        ax.set_xscale("linear")
+        ax.set_yscale("linear")
+        note = "no frequency swept (--bandwidth-hz 0)"
+        ax.text(0.5, 0.5, note, ha="center", transform=ax.transAxes)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("peak error (% FS)")
     ax.set_title(f"{c.spec}: error against frequency")
