@@ -56,7 +56,9 @@ REFERENCE = CatalogPart(
     "TI LM4040 datasheet SLOS456Q (April 2026), section 1 Features: fixed 10 V option, "
     "B grade 0.2% max and 100 ppm/C max, operating current 45 uA typ to 15 mA; the 10 V "
     "version's minimum operating current (table 6.21) about 100 uA, unverified. The ordering "
-    "code LM4040B10IDBZR follows the datasheet's naming, unverified. Pin 1 = K, 2 = A",
+    "code LM4040B10IDBZR follows the datasheet's naming, unverified. Pin 1 = K, 2 = A; pin 3 "
+    "left open, as LM4040 datasheets of TI (SNOS633), Maxim (19-1787) and Diodes Inc. allow "
+    "('must be left floating or connected to pin 2'; SLOS456's own table not read)",
     pins=("1", "2"),
 )
 REFERENCE_V = 10.0
