@@ -20,15 +20,13 @@ import contextlib
 import hashlib
 import io
 import json
-import os
 import statistics
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import bench_build
+from checkout import run_in
 
 HERE = Path(__file__).resolve()
 
@@ -62,15 +60,9 @@ def _worker(jobs: list[tuple[str, int, int, str]]) -> list[dict[str, object]]:
 
 def _run(checkout: Path, jobs: list[tuple[str, int, int, str]]) -> list[dict[str, object]]:
     """``_worker`` in a fresh process that imports the package from ``checkout``."""
-    env = {**os.environ, "PYTHONPATH": str(checkout)}
-    done = subprocess.run(
-        [sys.executable, str(HERE), "--worker", json.dumps(jobs)],
-        env=env,
-        capture_output=True,
-        text=True,
-        check=True,
+    result: list[dict[str, object]] = json.loads(
+        run_in(checkout, [str(HERE), "--worker", json.dumps(jobs)])
     )
-    result: list[dict[str, object]] = json.loads(done.stdout)
     return result
 
 

@@ -18,11 +18,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
-import sys
 from pathlib import Path
+
+from checkout import run_in
 
 ROOT = Path(__file__).resolve().parent.parent
 KINDS = ("routing", "moment-arms", "real", "finger-arms")
@@ -47,17 +46,10 @@ print(json.dumps(out))
 
 
 def _run(checkout: Path, jobs: list[tuple[int, int]]) -> list[dict[str, object]]:
-    env = {**os.environ, "PYTHONPATH": str(checkout)}
     code = WORKER % (KINDS,)
-    done = subprocess.run(
-        [sys.executable, "-c", code, json.dumps(jobs)],
-        env=env,
-        capture_output=True,
-        text=True,
-        check=True,
-        cwd=checkout,
+    result: list[dict[str, object]] = json.loads(
+        run_in(checkout, ["-c", code, json.dumps(jobs)], cwd=checkout)
     )
-    result: list[dict[str, object]] = json.loads(done.stdout)
     return result
 
 

@@ -25,14 +25,11 @@ Run: ``PYTHONPATH=. .venv/bin/python benchmarks/bench_pcb.py`` (``--only fully-c
 from __future__ import annotations
 
 import argparse
-import os
-import resource
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from checkout import children_cpu_s, run_in
 
 from resolver_circuits.circuit.compile import build
 from resolver_circuits.circuit.options import CircuitOptions
@@ -77,11 +74,6 @@ def board_options(spec: Spec) -> CircuitOptions:
     return spec.circuit.overridden(input_buffers=True, opamp="tl07x", opamp_grade="TL074C")
 
 
-def _children_cpu_s() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 BASELINE_SCRIPT = """
 import sys, time
 sys.path.insert(0, "benchmarks")
@@ -98,15 +90,7 @@ print(time.perf_counter() - t, time.process_time() - c, len(layout.routing.unrou
 
 def baseline(folder: Path, name: str, layers: int) -> tuple[float, float, int]:
     """The baseline code's place+route of a board: wall s, CPU s, nets left unrouted."""
-    env = {**os.environ, "PYTHONPATH": str(folder)}
-    out = subprocess.run(
-        [sys.executable, "-c", BASELINE_SCRIPT, name, str(layers)],
-        cwd=folder,
-        env=env,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.split()
+    out = run_in(folder, ["-c", BASELINE_SCRIPT, name, str(layers)], cwd=folder).split()
     return float(out[-3]), float(out[-2]), int(out[-1])
 
 
@@ -117,9 +101,9 @@ def measure(name: str, spec: Spec, layers: int, folder: Path | None) -> str:
     drawing_files(board)
     t1, c1 = time.perf_counter(), time.process_time()
     layout = layout_board(board, layers)
-    t2, c2, k2 = time.perf_counter(), time.process_time(), _children_cpu_s()
+    t2, c2, k2 = time.perf_counter(), time.process_time(), children_cpu_s()
     checked = run_pcbnew(plan_json(layout), board.name, {})
-    t3, k3 = time.perf_counter(), _children_cpu_s()
+    t3, k3 = time.perf_counter(), children_cpu_s()
     o = layout.outline
     row = (
         f"| {name} | {len(layout.placed)} | {o.width_mm:g} x {o.height_mm:g} | "
