@@ -5,7 +5,8 @@ baseline in the same run is the per-point cost of solving points one `.op` at a 
 (``chunk_size=1`` on one worker, 200 points), so the table shows what the sweep-continuation
 method (sorted points, one `.dc` sweep per 500-point chunk, 2 workers) buys. A second baseline
 is the same sweep with the shipped netlist's model, whose input stage is a ``tanh``
-(``validate`` sweeps the DC form, ``spice.models.dc_model``, since issue 16's last stop).
+(``validate`` sweeps the DC form of the real families, ``spice.models.dc_model``; the ideal
+model keeps its ``tanh``, so its ratio is 1).
 
 Run: ``.venv/bin/python benchmarks/bench_validation.py`` (``--points`` to change the count).
 """

@@ -11,10 +11,15 @@ import pytest
 from resolver_circuits.circuit.compile import Build, build
 from resolver_circuits.parts.opamps import OPAMP_NAMES
 from resolver_circuits.spec import BUILTINS, Spec, builtin
-from resolver_circuits.spice.models import dc_model
-from resolver_circuits.spice.netlist import build_netlist, write_netlist
+from resolver_circuits.spice.models import dc_model, opamp_model
+from resolver_circuits.spice.netlist import (
+    build_netlist,
+    probe_nets,
+    probed_interface,
+    write_netlist,
+)
 from resolver_circuits.spice.runner import NgspiceSession, operating_points
-from resolver_circuits.validation.points import Points, validation_points
+from resolver_circuits.validation.points import SATURATION_MARGIN_V, Points, validation_points
 from tests.conftest import sample_spec, seeded_routing
 
 #: The DC error the nominal circuit with each typical macro-model must reach (% FS): a test
@@ -43,10 +48,13 @@ def dc_netlist(result: Build) -> str:
     saturates at 10 uV. Every loop of the board is closed at DC (a rectifier's second diode
     closes it when the first is off), so the operating points are the same, within 10 nV
     (``test_the_ideal_models_dc_form_gives_the_same_operating_points``), and ngspice's Newton
-    steps need about a fifteenth of the time on an eight-joint board."""
+    steps need about a fifteenth of the time on an eight-joint board. (``spice.models.dc_model``
+    keeps the ideal model's ``tanh``: this linear form has no current limit for the clamp, so
+    it is right only while no op-amp saturates, as at these tests' points inside the box.)"""
     if not result.circuit.family.is_ideal:
         return build_netlist(result)
-    return write_netlist(result.circuit, model=dc_model(result.circuit.family))
+    model = replace(opamp_model(result.circuit.family), dc_only=True)
+    return write_netlist(result.circuit, model=model)
 
 
 def _points(result: Build, count: int) -> Points:
@@ -88,22 +96,53 @@ def test_paper_circuits_meet_the_dc_goals(name: str, model: str, session: Ngspic
     assert dc_error_pct_fs(result, session) <= NOMINAL_DC_PCT_FS[model]
 
 
-@pytest.mark.parametrize("opamp", ["ideal", "tl07x"])
+def test_the_ideal_models_dc_form_gives_the_same_operating_points(
+    session: NgspiceSession,
+) -> None:
+    """``dc_netlist``'s linear input stage against the shipped ideal model's ``tanh``: the
+    same operating points inside the torque box on a five-joint real structure."""
+    spec = sample_spec("real", 1, 5)
+    result = build(spec, options=replace(spec.circuit, opamp="ideal"))
+    volts, iface = _input_v(result, _points(result, 60)), result.circuit.interface
+    shipped = operating_points(build_netlist(result), iface, volts, session=session)
+    linear = operating_points(dc_netlist(result), iface, volts, session=session)
+    assert dc_netlist(result) != build_netlist(result)
+    for pin, v in shipped.items():
+        assert np.max(np.abs(linear[pin] - v)) < 1e-7, pin
+
+
+@pytest.mark.parametrize("opamp", ["tl07x", "opa2277"])
 def test_the_dc_model_gives_the_shipped_models_operating_points(
     opamp: str, session: NgspiceSession
 ) -> None:
-    """``dc_model``'s linear input stage (``dc_netlist`` here, ``validate``'s DC sweep) against
-    the shipped model's ``tanh``: the same operating points on a five-joint real structure
-    (T-networks, folded nodes), with the ideal model and with a TL07x-class one."""
+    """``dc_model``'s linear input stage (``validate``'s DC sweep) against the shipped model's
+    ``tanh`` on a five-joint real structure (T-networks, folded nodes), at every op-amp output
+    as validate probes them: the same operating points inside the torque box, and at 2.5
+    times it, where op-amps saturate, the same peak output and clipping verdict."""
     spec = sample_spec("real", 1, 5)
     result = build(spec, options=replace(spec.circuit, opamp=opamp))
-    volts, iface = _input_v(result, _points(result, 60)), result.circuit.interface
-    linear_netlist = write_netlist(result.circuit, model=dc_model(result.circuit.family))
-    shipped = operating_points(build_netlist(result), iface, volts, session=session)
-    linear = operating_points(linear_netlist, iface, volts, session=session)
-    assert linear_netlist != build_netlist(result)
-    for pin, v in shipped.items():
-        assert np.max(np.abs(linear[pin] - v)) < 1e-7, pin
+    circuit, iface = result.circuit, probed_interface(result.circuit)
+    shipped_netlist = write_netlist(circuit, probes=True)
+    linear_netlist = write_netlist(circuit, probes=True, model=dc_model(circuit.family))
+    assert linear_netlist != shipped_netlist
+    points = _points(result, 40)
+    nets = (*probe_nets(circuit), *(p.name for p in iface.force_pins))
+    limit = circuit.supply_v - circuit.headroom_v
+    peaks = []
+    pins = {p.name for p in iface.force_pins}
+    # in the box: the pins within 0.1 uV, an op-amp output within 10 uV (a rectifier's output
+    # crosses the diodes' dead band open-loop at a zero crossing); overdriven: 5 mV
+    for scale, tolerance_v in ((1.0, (1e-7, 1e-5)), (2.5, (5e-3, 5e-3))):
+        volts = iface.input_volts(points.tau * scale, points.bias)
+        shipped = operating_points(shipped_netlist, iface, volts, session=session)
+        linear = operating_points(linear_netlist, iface, volts, session=session)
+        for net in nets:
+            allowed = tolerance_v[0] if net in pins else tolerance_v[1]
+            assert np.max(np.abs(linear[net] - shipped[net])) < allowed, (scale, net)
+        peak = [max(float(np.max(np.abs(out[n]))) for n in nets) for out in (shipped, linear)]
+        assert abs(peak[0] - peak[1]) < tolerance_v[1]
+        peaks.append(peak[0])
+    assert peaks[0] < limit - SATURATION_MARGIN_V <= peaks[1]  # in the box no op-amp clips
 
 
 @pytest.mark.slow

@@ -233,12 +233,19 @@ def opamp_model(family: OpAmpFamily) -> OpAmpModel:
 
 def dc_model(family: OpAmpFamily) -> OpAmpModel:
     """The typical model of a family for DC sweeps: ``opamp_model`` with its input stage a
-    linear transconductance (``dc_only``). Every loop of a board is closed at a converged DC
-    point (a rectifier's second diode closes it when the first is off), so the inputs are
-    microvolts apart, where the ``tanh`` is linear, and the operating points agree (within
-    0.1 uV on a five-joint board with the ideal and a TL07x-class model:
-    ``tests/test_circuit_spice.py``). ngspice's Newton steps need fewer iterations, most of all
-    with the ideal model, whose ``tanh`` saturates at 10 uV."""
+    linear transconductance (``dc_only``). Where every loop of a board is closed (a rectifier's
+    second diode closes it when the first is off), the inputs are microvolts apart, where the
+    ``tanh`` is linear, so the operating points agree; where an op-amp saturates, its diode
+    clamp holds the gain node at the rail with either input stage (``tests/test_circuit_spice.py``:
+    within 0.1 uV on the pins of a five-joint board, and the same peak outputs within 5 mV at
+    2.5 times its torque box). ngspice needs fewer Newton steps: 1.3 to 1.4 times faster.
+
+    The ideal model keeps its ``tanh``: its clamp is a B-source sized for the ``tanh``'s
+    current limit, which a linear stage does not have, so a saturated ideal op-amp would run
+    far past its rail (a clamp strong enough for a linear stage holds the output some mV
+    short of the rail instead)."""
+    if family.is_ideal:
+        return opamp_model(family)
     return replace(opamp_model(family), dc_only=True)
 
 

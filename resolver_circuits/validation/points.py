@@ -98,6 +98,13 @@ class DcMetrics:
     rail_limit_v: float
 
 
+SATURATION_MARGIN_V = 0.05
+"""An op-amp output this close to its rail limit counts as clipping: a saturated output sits
+at its clamp less the drop across its output resistance (8 mV below the limit on the ideal
+model's soft clamp, 18 mV on a TL07x-class output sourcing 0.2 mA, measured in ngspice at
+2.5 times the torque box), never at or beyond the limit itself."""
+
+
 def dc_metrics(
     errors_pct: dict[str, np.ndarray], forces_n: np.ndarray, peak_v: float, rail_limit_v: float
 ) -> DcMetrics:
@@ -113,7 +120,7 @@ def dc_metrics(
         per_output=per,
         points=int(forces_n.shape[0]),
         min_tension_n=float(forces_n.min()),
-        clipping=bool(peak_v >= rail_limit_v),
+        clipping=bool(peak_v >= rail_limit_v - SATURATION_MARGIN_V),
         peak_opamp_v=float(peak_v),
         rail_limit_v=float(rail_limit_v),
     )
