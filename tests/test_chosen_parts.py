@@ -17,6 +17,7 @@ from resolver_circuits.commands import chosen_parts
 from resolver_circuits.commands.artifacts import recorded_targets
 from resolver_circuits.commands.chosen_parts import (
     build_defaults,
+    command_parts,
     default_parts,
     parts_from,
     parts_record,
@@ -165,16 +166,35 @@ def test_validate_checks_the_parts_build_chooses_or_a_build_folders(
     ``--parts-from`` a build folder's; one line on stderr says which."""
     entry = parts_record().entry("one-dof")
     folder = _build_folder(tmp_path, "TL074BC", "thin-0.1-10")
-    runs = {"default": ([], entry.parts), "folder": (["--parts-from", str(folder)], None)}
-    for label, (extra, parts) in runs.items():
+    document = json.loads((folder / "circuit.json").read_text(encoding="utf-8"))
+    document["passes"] = ["input buffers", *document.get("passes", [])]  # a --board build's
+    (folder / "circuit.json").write_text(json.dumps(document), encoding="utf-8")
+    runs = {
+        "default": ([], entry.parts.grade, 4),
+        "folder": (["--parts-from", str(folder)], "TL074BC", 6),
+    }
+    for label, (extra, grade, opamps) in runs.items():
         out = tmp_path / label
         argv = ["validate", "one-dof", "-o", str(out), "--points", "40", "--dc-only", *extra]
         assert main(argv) == 0, label
         metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
         err = capsys.readouterr().err
-        grade = parts.grade if parts is not None else "TL074BC"
         assert metrics["grade"] == grade, label
+        assert metrics["opamps"] == opamps, label  # the folder's build buffers both inputs
         assert f"validate: parts: {grade} + " in err, err
+
+
+def test_forced_resistors_keep_the_chosen_op_amp_a_forced_op_amp_the_spec_resistors() -> None:
+    spec = builtin("one-dof")
+    recorded = parts_record().entry("one-dof").parts
+    base, _ = build_defaults(spec)
+    resistors = replace(base, resistor_family="thick-1")
+    options, line = command_parts(spec, resistors, (False, True))
+    assert ChosenParts.of(options) == ChosenParts(recorded.opamp, recorded.grade, "thick-1")
+    assert line.startswith(f"parts: {recorded.grade} + thick-1, the resistors forced, the op-amp ")
+    graded = replace(base, opamp=OpAmpKey("tl07x"), opamp_grade="TL074BC")
+    options, line = command_parts(spec, graded, (True, False))
+    assert options == graded and line == f"parts: TL074BC + {base.resistors.key}, forced"
 
 
 def test_validate_takes_one_source_of_parts(

@@ -43,7 +43,8 @@ def add_board_arguments(p: Any, draws_default: int) -> None:
         default=str(draws_default),
         metavar="N",
         help="boards per candidate in ngspice (--yield-method ngspice, or when the linear "
-        f"model's confirmation disagrees); 0: no part choice (default {draws_default})",
+        f"model's confirmation disagrees); 0: no part choice here (validate and compare then "
+        f"take the parts build chooses) (default {draws_default})",
     )
     p.add_argument(
         "--yield-method",

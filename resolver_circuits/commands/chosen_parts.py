@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Callable
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -99,6 +100,40 @@ def default_parts(
         report(f"choosing parts as `{command}` does (not in {RECORD_FILE}); this takes a while")
     parts = choose_entry(spec.name, spec, board, report).parts
     return parts.options(options), f"parts: {parts.label}, chosen as `{command}` chooses them"
+
+
+Forced = tuple[str | None, str | None, str | None]
+"""The op-amp family, grade and resistor family a command line forces (None: free)."""
+
+
+def forced_parts(args: argparse.Namespace, options: CircuitOptions) -> Forced:
+    """What ``--opamp``, ``--grade`` and ``--resistors`` force (``board_options`` read them)."""
+    family = options.opamp if (args.grade or args.opamp) else None
+    grade = options.opamp_grade if args.grade else None
+    return family, grade, options.resistors.key if args.resistors else None
+
+
+def command_parts(
+    spec: Spec,
+    options: CircuitOptions,
+    forced: tuple[bool, bool],
+    report: Callable[[str], None] | None = None,
+) -> tuple[CircuitOptions, str]:
+    """``options`` with the parts of ``build SPEC`` (``default_parts``) for a command that
+    builds the spec itself (``validate``, ``compare``), but for what its command line forces,
+    ``forced`` = (op-amp: ``--opamp``/``--grade``, resistors: ``--resistors``): a forced op-amp
+    comes with the spec's resistor family unless that is forced too, as ``build --grade`` has
+    it; forced resistors keep the chosen op-amp. Returns the options and one line on them."""
+    opamp_forced, resistors_forced = forced
+    if opamp_forced or opamp(options.opamp).is_ideal:
+        how = "forced" if opamp_forced else "the spec's (build chooses none)"
+        return options, f"parts: {options.grade.name} + {options.resistors.key}, {how}"
+    chosen, line = default_parts(spec, report=report)
+    parts = ChosenParts.of(chosen)
+    if resistors_forced:
+        parts = replace(parts, resistors=options.resistors.key)
+        line = f"parts: {parts.label}, the resistors forced, the op-amp {line.split(', ', 1)[1]}"
+    return parts.options(options), line
 
 
 def circuit_with(spec: Spec, options: CircuitOptions) -> tuple[str, NetlistBundle]:

@@ -24,7 +24,7 @@ from resolver_circuits.codegen.native import find_compiler
 from resolver_circuits.codegen.numeric import TYPE_NAMES, parse_type
 from resolver_circuits.commands import SPEC_HELP
 from resolver_circuits.commands.boards import add_board_arguments, board_options, board_study
-from resolver_circuits.commands.chosen_parts import default_parts
+from resolver_circuits.commands.chosen_parts import Forced, command_parts, forced_parts
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.core.input_ranges import BIAS_N, RATE_HZ
 from resolver_circuits.core.resolver import derive
@@ -45,7 +45,6 @@ from resolver_circuits.validation.comparison import (
 )
 from resolver_circuits.validation.comparison_plot import comparison_svg
 from resolver_circuits.validation.crossings import ZeroCrossings, zero_crossings
-from resolver_circuits.validation.picked_parts import ChosenParts
 from resolver_circuits.validation.replay import replay
 from resolver_circuits.validation.torque_log import TorqueLog, parse_torque_log
 
@@ -111,17 +110,6 @@ def _sweep(crossings: ZeroCrossings | None) -> tuple[SweepPoint, ...]:
     )
 
 
-Forced = tuple[str | None, str | None, str | None]
-"""The op-amp family, grade and resistor family the command line forces (None: free)."""
-
-
-def forced_parts(args: argparse.Namespace, options: CircuitOptions) -> Forced:
-    """What ``--opamp``, ``--grade`` and ``--resistors`` force (``board_options`` read them)."""
-    family = options.opamp if (args.grade or args.opamp) else None
-    grade = options.opamp_grade if args.grade else None
-    return family, grade, options.resistors.key if args.resistors else None
-
-
 def board_side(
     spec: Spec, study: Study, options: CircuitOptions, tree: str | None, forced: Forced
 ) -> tuple[BoardSide, Build]:
@@ -129,11 +117,10 @@ def board_side(
     ``forced``): its Monte Carlo p99 (or the nominal board's error) and zero-crossing sweep."""
     draws, crossings = 0, None
     ideal = opamp(options.opamp).is_ideal
-    if not any(forced) and not ideal:
-        chosen, line = default_parts(spec, report=_progress)
+    if forced[0] is None:  # the op-amp is not forced: build's, with any forced resistors
+        options, line = command_parts(spec, options, (False, forced[2] is not None), _progress)
         _progress(line)
-        parts = ChosenParts.of(chosen)
-        options, forced = parts.options(options), (parts.opamp, parts.grade, parts.resistors)
+        forced = (options.opamp, options.opamp_grade, options.resistors.key)
     if study.draws > 0 and not ideal:
         family, grade, resistors = forced
         trial = choose_parts(

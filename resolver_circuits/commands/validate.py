@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from typing import Any
 
 from resolver_circuits.circuit.compile import Build, build
@@ -26,7 +27,7 @@ from resolver_circuits.commands.boards import (
     board_options,
     board_study,
 )
-from resolver_circuits.commands.chosen_parts import default_parts, parts_from
+from resolver_circuits.commands.chosen_parts import command_parts, forced_parts, parts_from
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.core.input_ranges import DC_POINTS
 from resolver_circuits.errors import InputError
@@ -80,45 +81,42 @@ def _progress(message: str) -> None:
     print(f"validate: {message}", file=sys.stderr, flush=True)
 
 
-def _parts(
-    args: argparse.Namespace, study: Study, spec: Spec, options: CircuitOptions
-) -> CircuitOptions:
-    """The options with the parts to validate: those ``build SPEC`` chooses, unless forced
-    (``--opamp``, ``--grade``, ``--resistors``), taken from a build (``--parts-from``), or
-    chosen here (``--monte-carlo N``)."""
-    forced = args.opamp is not None or args.grade is not None or args.resistors is not None
+def _parts(args: argparse.Namespace, spec: Spec, options: CircuitOptions) -> CircuitOptions:
+    """The options with the parts to validate: those of ``build SPEC`` but for what the
+    command line forces (``commands.chosen_parts.command_parts``), or a build folder's
+    (``--parts-from``: its op-amp, resistors and input buffers)."""
+    forced = (args.opamp is not None or args.grade is not None, args.resistors is not None)
     if args.parts_from is not None:
-        if forced or study.draws > 0:
-            raise InputError(
-                "--parts-from takes a build's parts; give it without --opamp, --grade, "
-                "--resistors and --monte-carlo"
-            )
         chosen, line = parts_from(args.parts_from, spec)
-    elif forced or study.draws > 0:
-        return options
+        buffered = options.input_buffers or chosen.input_buffers
+        options = replace(ChosenParts.of(chosen).options(options), input_buffers=buffered)
     else:
-        chosen, line = default_parts(spec, report=_progress)
+        options, line = command_parts(spec, options, forced, report=_progress)
     _progress(line)
-    return ChosenParts.of(chosen).options(options)
+    return options
 
 
 def _chosen(
     args: argparse.Namespace, study: Study, spec: Spec, options: CircuitOptions
 ) -> tuple[Build, Choice | None]:
+    forced = args.opamp is not None or args.grade is not None or args.resistors is not None
+    if args.parts_from is not None and (forced or study.draws > 0):
+        raise InputError(
+            "--parts-from takes a build's parts; give it without --opamp, --grade, "
+            "--resistors and --monte-carlo"
+        )
     if study.draws == 0:
-        return build(spec, tree=args.tree, options=_parts(args, study, spec, options)), None
+        return build(spec, tree=args.tree, options=_parts(args, spec, options)), None
     if opamp(options.opamp).is_ideal:
         raise InputError("--monte-carlo draws boards of orderable parts; --opamp ideal has none")
-    forced = options.opamp_grade if args.grade else None
-    family = options.opamp if (args.grade or args.opamp) else None
-    resistors = options.resistors.key if args.resistors else None
+    family, grade, resistors = forced_parts(args, options)
     choice = choose_parts(
         spec,
         study,
         args.tree,
         options,
         opamp=family,
-        grade=forced,
+        grade=grade,
         resistors=resistors,
         report=_progress,
     )
