@@ -6,7 +6,9 @@ this checkout and in ``--baseline``, alternating ``--repeat`` times so that both
 machine, and reports per run the wall time, the CPU time of pytest and everything it started
 (its workers, ngspice, compilers), and the tests that passed. The issue-16 goals are on wall
 time (fast loop <= 60 s, ``make test`` <= 5 min from a fresh clone); on a shared machine the
-ratio is the comparable figure.
+ratio is the comparable figure. With ``--marker ""`` both checkouts fail
+``test_packaging.py::test_wheel_installs_and_runs_outside_the_checkout``: the checkout on
+``PYTHONPATH`` is exactly what that test must not see (``make test`` passes it).
 
 Run: ``.venv/bin/python benchmarks/bench_suite.py --baseline ../base`` (``git worktree add
 ../base <commit>``); ``--marker ""`` for the whole suite, ``--repeat 2``.
