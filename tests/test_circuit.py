@@ -171,3 +171,18 @@ def test_interface_json_order_of_keys_carries_no_meaning() -> None:
     for group in ("inputs", "outputs", "supplies"):
         document[group] = dict(reversed(list(document[group].items())))
     assert Interface.from_document(document) == Interface.from_json(interface.to_json())
+
+
+def test_an_output_a_few_mv_short_of_its_rail_limit_counts_as_clipping() -> None:
+    """A saturated output sits a few mV below its limit (its output resistance), so the
+    clipping check allows ``SATURATION_MARGIN_V``; a peak well inside the swing is no clip."""
+    import numpy as np
+
+    from resolver_circuits.validation.points import SATURATION_MARGIN_V, dc_metrics
+
+    errors, forces = {"f1": np.array([0.01, -0.02])}, np.array([[1.0], [2.0]])
+    limit = 13.5
+    saturated = dc_metrics(errors, forces, limit - 0.018, limit)  # TL07x measured at 2.5x
+    inside = dc_metrics(errors, forces, limit - 2 * SATURATION_MARGIN_V, limit)
+    assert saturated.clipping and not inside.clipping
+    assert saturated.rail_limit_v == limit and saturated.peak_opamp_v == limit - 0.018

@@ -100,9 +100,10 @@ class DcMetrics:
 
 SATURATION_MARGIN_V = 0.05
 """An op-amp output this close to its rail limit counts as clipping: a saturated output sits
-at its clamp less the drop across its output resistance (8 mV below the limit on the ideal
-model's soft clamp, 18 mV on a TL07x-class output sourcing 0.2 mA, measured in ngspice at
-2.5 times the torque box), never at or beyond the limit itself."""
+at its clamp (a clamp diode's drop beyond the limit at most) less the drop across its output
+resistance, which can leave it below the limit: 8 mV below on the ideal model's soft clamp,
+18 mV on a TL07x-class output sourcing 0.2 mA (ngspice, 2.5 times the torque box). A heavier
+load puts it lower still; this margin is a threshold, not a loop-open test."""
 
 
 def dc_metrics(
