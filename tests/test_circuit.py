@@ -18,6 +18,7 @@ from resolver_circuits.circuit.model import PartKind, Role
 from resolver_circuits.commands.artifacts import text_files
 from resolver_circuits.spec import BUILTINS, Spec, builtin
 from resolver_circuits.spice.netlist import build_netlist
+from resolver_circuits.validation.points import SATURATION_MARGIN_V, dc_metrics
 from tests.conftest import seeded_routing
 
 THREE_DOF = ("pseudo-triangular", "stanford-jpl", "fully-coupled")
@@ -176,10 +177,6 @@ def test_interface_json_order_of_keys_carries_no_meaning() -> None:
 def test_an_output_a_few_mv_short_of_its_rail_limit_counts_as_clipping() -> None:
     """A saturated output sits a few mV below its limit (its output resistance), so the
     clipping check allows ``SATURATION_MARGIN_V``; a peak well inside the swing is no clip."""
-    import numpy as np
-
-    from resolver_circuits.validation.points import SATURATION_MARGIN_V, dc_metrics
-
     errors, forces = {"f1": np.array([0.01, -0.02])}, np.array([[1.0], [2.0]])
     limit = 13.5
     saturated = dc_metrics(errors, forces, limit - 0.018, limit)  # TL07x measured at 2.5x
