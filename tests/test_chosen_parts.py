@@ -189,11 +189,11 @@ def test_forced_resistors_keep_the_chosen_op_amp_a_forced_op_amp_the_spec_resist
     recorded = parts_record().entry("one-dof").parts
     base, _ = build_defaults(spec)
     resistors = replace(base, resistor_family="thick-1")
-    options, line = command_parts(spec, resistors, (False, True))
+    options, line = command_parts(spec, resistors, (None, None, "thick-1"))
     assert ChosenParts.of(options) == ChosenParts(recorded.opamp, recorded.grade, "thick-1")
     assert line.startswith(f"parts: {recorded.grade} + thick-1, the resistors forced, the op-amp ")
     graded = replace(base, opamp=OpAmpKey("tl07x"), opamp_grade="TL074BC")
-    options, line = command_parts(spec, graded, (True, False))
+    options, line = command_parts(spec, graded, (OpAmpKey("tl07x"), "TL074BC", None))
     assert options == graded and line == f"parts: TL074BC + {base.resistors.key}, forced"
 
 

@@ -88,18 +88,26 @@ def default_parts(
     Raises:
         CircuitError: the record cannot be read, or the circuit cannot be built.
     """
+    options, label, source = _build_parts(spec, board, report)
+    return options, f"parts: {label}, {source}"
+
+
+def _build_parts(
+    spec: Spec, board: bool, report: Callable[[str], None] | None
+) -> tuple[CircuitOptions, str, str]:
+    """(options, parts label, where the parts come from) of ``build SPEC``'s files."""
     options, study = build_defaults(spec, board)
     if study.draws == 0 or opamp(options.opamp).is_ideal:
-        return options, f"parts: {options.grade.name}, the spec's (build chooses none)"
+        return options, options.grade.name, "the spec's (build chooses none)"
     command = f"build {spec.name}{' --board' if board else ''}"
     entry = parts_record().lookup(request_sha256(spec, options), study)
     if entry is not None:
-        line = f"the part choice of `{command}`, recorded in {RECORD_FILE}"
-        return entry.parts.options(options), f"parts: {entry.parts.label}, {line}"
+        source = f"the part choice of `{command}`, recorded in {RECORD_FILE}"
+        return entry.parts.options(options), entry.parts.label, source
     if report is not None:
         report(f"choosing parts as `{command}` does (not in {RECORD_FILE}); this takes a while")
     parts = choose_entry(spec.name, spec, board, report).parts
-    return parts.options(options), f"parts: {parts.label}, chosen as `{command}` chooses them"
+    return parts.options(options), parts.label, f"chosen as `{command}` chooses them"
 
 
 Forced = tuple[str | None, str | None, str | None]
@@ -116,23 +124,23 @@ def forced_parts(args: argparse.Namespace, options: CircuitOptions) -> Forced:
 def command_parts(
     spec: Spec,
     options: CircuitOptions,
-    forced: tuple[bool, bool],
+    forced: Forced,
     report: Callable[[str], None] | None = None,
 ) -> tuple[CircuitOptions, str]:
     """``options`` with the parts of ``build SPEC`` (``default_parts``) for a command that
-    builds the spec itself (``validate``, ``compare``), but for what its command line forces,
-    ``forced`` = (op-amp: ``--opamp``/``--grade``, resistors: ``--resistors``): a forced op-amp
-    comes with the spec's resistor family unless that is forced too, as ``build --grade`` has
-    it; forced resistors keep the chosen op-amp. Returns the options and one line on them."""
-    opamp_forced, resistors_forced = forced
-    if opamp_forced or opamp(options.opamp).is_ideal:
-        how = "forced" if opamp_forced else "the spec's (build chooses none)"
+    builds the spec itself (``validate``, ``compare``), but for what its command line forces
+    (``forced_parts``): a forced op-amp comes with the spec's resistor family unless that is
+    forced too, as ``build --grade`` has it; forced resistors keep the chosen op-amp. Returns
+    the options and one line on them."""
+    family, _, resistors = forced
+    if family is not None or opamp(options.opamp).is_ideal:
+        how = "forced" if family is not None else "the spec's (build chooses none)"
         return options, f"parts: {options.grade.name} + {options.resistors.key}, {how}"
-    chosen, line = default_parts(spec, report=report)
-    parts = ChosenParts.of(chosen)
-    if resistors_forced:
-        parts = replace(parts, resistors=options.resistors.key)
-        line = f"parts: {parts.label}, the resistors forced, the op-amp {line.split(', ', 1)[1]}"
+    chosen, label, source = _build_parts(spec, False, report)
+    if resistors is None:
+        return ChosenParts.of(chosen).options(options), f"parts: {label}, {source}"
+    parts = replace(ChosenParts.of(chosen), resistors=resistors)
+    line = f"parts: {parts.label}, the resistors forced, the op-amp {source}"
     return parts.options(options), line
 
 

@@ -118,7 +118,7 @@ def board_side(
     draws, crossings = 0, None
     ideal = opamp(options.opamp).is_ideal
     if forced[0] is None:  # the op-amp is not forced: build's, with any forced resistors
-        options, line = command_parts(spec, options, (False, forced[2] is not None), _progress)
+        options, line = command_parts(spec, options, forced, _progress)
         _progress(line)
         forced = (options.opamp, options.opamp_grade, options.resistors.key)
     if study.draws > 0 and not ideal:

@@ -27,7 +27,12 @@ from resolver_circuits.commands.boards import (
     board_options,
     board_study,
 )
-from resolver_circuits.commands.chosen_parts import command_parts, forced_parts, parts_from
+from resolver_circuits.commands.chosen_parts import (
+    Forced,
+    command_parts,
+    forced_parts,
+    parts_from,
+)
 from resolver_circuits.commands.files import check_output_folder, write_files
 from resolver_circuits.core.input_ranges import DC_POINTS
 from resolver_circuits.errors import InputError
@@ -81,11 +86,12 @@ def _progress(message: str) -> None:
     print(f"validate: {message}", file=sys.stderr, flush=True)
 
 
-def _parts(args: argparse.Namespace, spec: Spec, options: CircuitOptions) -> CircuitOptions:
+def _parts(
+    args: argparse.Namespace, spec: Spec, options: CircuitOptions, forced: Forced
+) -> CircuitOptions:
     """The options with the parts to validate: those of ``build SPEC`` but for what the
     command line forces (``commands.chosen_parts.command_parts``), or a build folder's
     (``--parts-from``: its op-amp, resistors and input buffers)."""
-    forced = (args.opamp is not None or args.grade is not None, args.resistors is not None)
     if args.parts_from is not None:
         chosen, line = parts_from(args.parts_from, spec)
         buffered = options.input_buffers or chosen.input_buffers
@@ -99,17 +105,17 @@ def _parts(args: argparse.Namespace, spec: Spec, options: CircuitOptions) -> Cir
 def _chosen(
     args: argparse.Namespace, study: Study, spec: Spec, options: CircuitOptions
 ) -> tuple[Build, Choice | None]:
-    forced = args.opamp is not None or args.grade is not None or args.resistors is not None
-    if args.parts_from is not None and (forced or study.draws > 0):
+    forced = forced_parts(args, options)
+    if args.parts_from is not None and (any(forced) or study.draws > 0):
         raise InputError(
             "--parts-from takes a build's parts; give it without --opamp, --grade, "
             "--resistors and --monte-carlo"
         )
     if study.draws == 0:
-        return build(spec, tree=args.tree, options=_parts(args, spec, options)), None
+        return build(spec, tree=args.tree, options=_parts(args, spec, options, forced)), None
     if opamp(options.opamp).is_ideal:
         raise InputError("--monte-carlo draws boards of orderable parts; --opamp ideal has none")
-    family, grade, resistors = forced_parts(args, options)
+    family, grade, resistors = forced
     choice = choose_parts(
         spec,
         study,

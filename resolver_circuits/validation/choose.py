@@ -52,11 +52,15 @@ class Candidate:
     cost_usd: float
 
     @property
+    def parts(self) -> ChosenParts:
+        return ChosenParts(self.opamp, self.grade, self.resistors)
+
+    @property
     def label(self) -> str:
-        return f"{self.grade} + {self.resistors}"
+        return self.parts.label
 
     def options(self, base: CircuitOptions) -> CircuitOptions:
-        return ChosenParts(self.opamp, self.grade, self.resistors).options(base)
+        return self.parts.options(base)
 
 
 @dataclass(frozen=True)
